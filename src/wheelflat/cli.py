@@ -1,0 +1,151 @@
+"""Command line: ``wheelflat run | reproduce | presets``. Speaks km/h, mm and kN; SI inside.
+
+Exit codes: 0 success, 2 user error (one line on stderr), 1 internal error (traceback with --debug).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import traceback
+import warnings
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from . import __version__, presets
+from .params import Contact, Flat, ParameterError, SolverSettings
+
+app = typer.Typer(
+    add_completion=False, no_args_is_help=True, help="Freight wagon with a wheel flat on ballasted track."
+)
+
+
+class UserError(Exception):
+    """A mistake in the command line; reported in one line, exit code 2."""
+
+
+def _warning_line(message: Any, category: Any, filename: Any, lineno: Any, file: Any = None, line: Any = None) -> None:
+    print(f"warning: {message}", file=sys.stderr)
+
+
+@app.callback()
+def _root(
+    debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of internal errors.")] = False,
+) -> None:
+    """Freight wagon with a wheel flat on ballasted track (read by :func:`main` before parsing)."""
+
+
+@app.command()
+def run(
+    wagon: Annotated[str, typer.Option(help="Wagon preset (see `wheelflat presets`).")] = "esx-loaded",
+    track: Annotated[str, typer.Option(help="Track preset.")] = "ballasted-concrete",
+    speed: Annotated[float, typer.Option(help="Running speed [km/h].")] = 120.0,
+    flat_depth: Annotated[float, typer.Option(help="Flat depth e [mm].")] = 0.2,
+    flat_length: Annotated[float, typer.Option(help="Flat length 2l [mm].")] = 60.0,
+    contact: Annotated[str, typer.Option(help="Contact law: linear (Eq. 8) or hertz.")] = "linear",
+    revolutions: Annotated[float, typer.Option(help="Simulated window [wheel revolutions].")] = 2.0,
+    dt: Annotated[float | None, typer.Option(help="Time step [s] (default 1e-5).")] = None,
+    out: Annotated[Path | None, typer.Option(help="Folder for run.nc, run.csv, run.json (and run.png).")] = None,
+    plot: Annotated[bool, typer.Option("--plot", help="With --out: also write run.png.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object of metrics on stdout.")] = False,
+) -> None:
+    """Simulate one run and print its metrics."""
+    from .api import simulate
+
+    if plot and out is None:
+        raise UserError("--plot needs --out DIR to write the PNG into")
+    settings = SolverSettings(revolutions=revolutions) if dt is None else SolverSettings(revolutions=revolutions, dt=dt)
+    if contact not in ("linear", "hertz"):
+        raise UserError(f"--contact = {contact!r} is not one of linear, hertz")
+    res = simulate(
+        wagon=wagon,
+        track=track,
+        speed=speed / 3.6,
+        flat=Flat(depth=flat_depth * 1e-3, length=flat_length * 1e-3),
+        contact=Contact(law=contact),  # type: ignore[arg-type]
+        settings=settings,
+    )
+    files: list[str] = []
+    if out is not None:
+        files = [str(p) for p in res.save(out)]
+        if plot:
+            from .plots import save_figure
+
+            save_figure(res.plot(), out / "run.png")
+            files.append(str(out / "run.png"))
+    if as_json:
+        print(json.dumps({**res.metrics, "files": files, "parameters": res.provenance()}))
+    else:
+        print(res.summary())
+        for f in files:
+            print(f"  wrote {f}")
+
+
+@app.command()
+def reproduce(
+    out: Annotated[Path, typer.Option(help="Folder for fig4..fig8 (.png, .csv) and summary.md.")] = Path("figs"),
+    workers: Annotated[int | None, typer.Option(help="Processes for the runs (default: all CPUs).")] = None,
+    dt: Annotated[float | None, typer.Option(help="Time step [s] (default 1e-5).")] = None,
+) -> None:
+    """Make the seed paper's Figs. 4-8, their data, and a summary beside the paper's numbers."""
+    from .reproduce import reproduce as make
+
+    settings = SolverSettings() if dt is None else SolverSettings(dt=dt)
+    for p in make(out, settings=settings, workers=workers):
+        print(f"wrote {p}")
+
+
+@app.command(name="presets")
+def list_presets() -> None:
+    """List wagon and track presets with their values and sources."""
+    for title, table in (("wagons", presets.WAGONS), ("tracks", presets.TRACKS)):
+        print(f"{title}:")
+        for name, factory in table.items():
+            obj = factory()
+            print(f"  {name}  ({obj.source})")
+            for key, value in obj.to_dict().items():
+                if key not in ("name", "source"):
+                    print(f"      {key} = {value:g}")
+    c = Contact()
+    print("contact (default):")
+    print(f"      law = {c.law}, hertz_constant = {c.hertz_constant:g} N/m^1.5 (seed paper, Sect. 3)")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point; returns the exit code."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    debug = "--debug" in args
+    warnings.showwarning = _warning_line
+    try:
+        app(args=args, prog_name="wheelflat", standalone_mode=False)
+    except typer.Exit as e:
+        return int(e.exit_code or 0)
+    except typer.Abort:
+        print("aborted", file=sys.stderr)
+        return 130
+    except (ParameterError, UserError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except Exception as e:
+        exit_code = getattr(e, "exit_code", None)
+        if hasattr(e, "format_message") and isinstance(exit_code, int):
+            # a usage error found by the command-line parser (typer / click)
+            message = e.format_message()
+            if message:
+                print(f"error: {message}", file=sys.stderr)
+            return exit_code
+        if debug:
+            traceback.print_exc()
+        print(
+            f"internal error: {type(e).__name__}: {e} (wheelflat {__version__}; rerun with --debug for the "
+            "traceback and please report it)",
+            file=sys.stderr,
+        )
+        return 1
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,31 @@
+"""Parameter sets, each a small module whose functions return a fresh object with its citation."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from ..params import ParameterError, Track, Wagon
+from .ballasted import ballasted_concrete
+from .esx import esx_empty, esx_loaded
+
+WAGONS: dict[str, Callable[[], Wagon]] = {"esx-loaded": esx_loaded, "esx-empty": esx_empty}
+TRACKS: dict[str, Callable[[], Track]] = {"ballasted-concrete": ballasted_concrete}
+
+
+def wagon(name: str) -> Wagon:
+    """The wagon preset called ``name`` (see :data:`WAGONS`)."""
+    try:
+        return WAGONS[name]()
+    except KeyError:
+        raise ParameterError(f"unknown wagon preset {name!r}; known: {', '.join(WAGONS)}") from None
+
+
+def track(name: str) -> Track:
+    """The track preset called ``name`` (see :data:`TRACKS`)."""
+    try:
+        return TRACKS[name]()
+    except KeyError:
+        raise ParameterError(f"unknown track preset {name!r}; known: {', '.join(TRACKS)}") from None
+
+
+__all__ = ["TRACKS", "WAGONS", "ballasted_concrete", "esx_empty", "esx_loaded", "track", "wagon"]

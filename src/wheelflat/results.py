@@ -1,0 +1,189 @@
+"""Result of one run: time series, metrics, provenance; xarray / pandas / netCDF / CSV output."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import __version__
+from .params import Contact, Flat, SolverSettings, Track, Wagon
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
+    import xarray as xr
+
+#: name -> (long name, unit) of every time series in a result
+VARIABLES: dict[str, tuple[str, str]] = {
+    "Q": ("wheel/rail contact force", "N"),
+    "dQ": ("dynamic contact force Q - Qo", "N"),
+    "zc": ("carbody displacement from static equilibrium (down positive)", "m"),
+    "zw": ("wheel displacement from static equilibrium (down positive)", "m"),
+    "vc": ("carbody velocity (down positive)", "m s-1"),
+    "vw": ("wheel velocity (down positive)", "m s-1"),
+    "rail": ("rail displacement under the wheel from static equilibrium (down positive)", "m"),
+    "r": ("wheel/rail displacement due to the flat, Eq. (13)", "m"),
+    "friction": ("suspension dry friction force Ff", "N"),
+    "elastic": ("suspension elastic force k (zc - zw)", "N"),
+    "ac": ("carbody acceleration", "m s-2"),
+    "aw": ("wheel acceleration", "m s-2"),
+    "stuck": ("suspension locked (1) or slipping (0)", "1"),
+}
+
+#: metric name -> (description, unit)
+METRICS: dict[str, tuple[str, str]] = {
+    "contact_force_max_N": ("largest contact force", "N"),
+    "contact_force_min_N": ("smallest contact force", "N"),
+    "dynamic_force_max_N": ("largest dynamic contact force Q - Qo", "N"),
+    "static_load_N": ("static wheel load Qo", "N"),
+    "contact_stiffness_N_m": ("linearised contact stiffness kH, Eq. (9)", "N/m"),
+    "contact_loss_time_s": ("total time without contact (Q = 0)", "s"),
+    "carbody_acceleration_max_m_s2": ("largest |carbody acceleration|", "m/s^2"),
+    "suspension_slipped": ("whether the suspension slipped at any time", "-"),
+    "stick_to_slip_transitions": ("number of stick -> slip transitions", "-"),
+    "speed_km_h": ("running speed", "km/h"),
+}
+
+
+def _write_atomic(path: Path, write: Any) -> None:
+    """Call ``write(tmp_path)`` then rename the temporary file onto ``path``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+@dataclass(frozen=True)
+class Result:
+    """One simulated run.
+
+    Attributes
+    ----------
+    wagon, track, contact, flat, settings : everything that made the run
+    speed : V [m/s]
+    contact_stiffness : kH used [N/m]
+    series : time series on ``series["t"]`` [s], see :data:`VARIABLES` for names and units
+    solver : name of the solver that produced it
+    """
+
+    wagon: Wagon
+    track: Track
+    contact: Contact
+    flat: Flat
+    speed: float
+    settings: SolverSettings
+    contact_stiffness: float
+    series: dict[str, np.ndarray]
+    solver: str = "reference"
+
+    @property
+    def metrics(self) -> dict[str, Any]:
+        """Summary numbers of the run, keyed as in :data:`METRICS` (SI units, key names carry them)."""
+        s = self.series
+        stuck = s["stuck"].astype(bool)
+        return {
+            "contact_force_max_N": float(np.max(s["Q"])),
+            "contact_force_min_N": float(np.min(s["Q"])),
+            "dynamic_force_max_N": float(np.max(s["dQ"])),
+            "static_load_N": float(self.wagon.static_load),
+            "contact_stiffness_N_m": float(self.contact_stiffness),
+            "contact_loss_time_s": float(np.count_nonzero(s["Q"] == 0.0) * self.settings.dt),
+            "carbody_acceleration_max_m_s2": float(np.max(np.abs(s["ac"]))),
+            "suspension_slipped": bool(not np.all(stuck)),
+            "stick_to_slip_transitions": int(np.count_nonzero(stuck[:-1] & ~stuck[1:])),
+            "speed_km_h": float(self.speed * 3.6),
+        }
+
+    def provenance(self) -> dict[str, Any]:
+        """Parameters and settings that made this result, as plain JSON-able data (SI)."""
+        return {
+            "wheelflat_version": __version__,
+            "solver": self.solver,
+            "speed_m_s": self.speed,
+            "wagon": self.wagon.to_dict(),
+            "track": self.track.to_dict(),
+            "contact": self.contact.to_dict(),
+            "flat": self.flat.to_dict(),
+            "settings": self.settings.to_dict(),
+            "contact_stiffness_N_m": self.contact_stiffness,
+        }
+
+    def to_dataset(self) -> xr.Dataset:
+        """Time series as an :class:`xarray.Dataset` with units, metrics and provenance in attributes."""
+        import xarray as xr
+
+        data = {}
+        for name, (long_name, unit) in VARIABLES.items():
+            values = self.series[name].astype(np.int8) if name == "stuck" else self.series[name]
+            data[name] = ("t", values, {"long_name": long_name, "units": unit})
+        attrs: dict[str, Any] = {
+            "title": "wheelflat: freight wagon with wheel flat on ballasted track",
+            "source": f"wheelflat {__version__}, {self.solver} solver",
+            "parameters_json": json.dumps(self.provenance()),
+        }
+        for key, value in self.metrics.items():
+            attrs[f"metric_{key}"] = int(value) if isinstance(value, bool) else value
+        coords = {"t": ("t", self.series["t"], {"long_name": "time", "units": "s"})}
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+    def to_dataframe(self) -> pd.DataFrame:
+        """Time series as a :class:`pandas.DataFrame` indexed by time [s]; columns named with units."""
+        import pandas as pd
+
+        cols = {f"{n} [{VARIABLES[n][1]}]": self.series[n] for n in VARIABLES}
+        return pd.DataFrame(cols, index=pd.Index(self.series["t"], name="t [s]"))
+
+    def save(self, out_dir: str | Path, stem: str = "run") -> list[Path]:
+        """Write ``stem.nc`` (netCDF), ``stem.csv`` and ``stem.json`` (metrics + provenance) atomically.
+
+        Returns the paths written.
+        """
+        out = Path(out_dir)
+        paths = [out / f"{stem}.nc", out / f"{stem}.csv", out / f"{stem}.json"]
+        ds = self.to_dataset()
+        _write_atomic(paths[0], lambda p: ds.to_netcdf(p))
+        df = self.to_dataframe()
+        _write_atomic(paths[1], lambda p: df.to_csv(p, float_format="%.9g"))
+        doc = {"metrics": self.metrics, "provenance": self.provenance()}
+        _write_atomic(paths[2], lambda p: p.write_text(json.dumps(doc, indent=2) + "\n"))
+        return paths
+
+    def plot(self, ax: Any = None) -> Any:
+        """Plot the contact force, displacements and suspension forces against time.
+
+        With ``ax=None`` a new figure with three panels is made and returned; with one
+        :class:`matplotlib.axes.Axes` only the contact force is drawn on it and the axes returned.
+        """
+        from .plots import plot_result
+
+        return plot_result(self, ax=ax)
+
+    def summary(self) -> str:
+        """A few lines for people: the case and its metrics in kN, km/h, mm."""
+        m = self.metrics
+        lines = [
+            f"wagon {self.wagon.name}, track {self.track.name}, {m['speed_km_h']:.0f} km/h, "
+            f"flat {self.flat.depth * 1e3:g} mm deep x {self.flat.length * 1e3:g} mm long, "
+            f"{self.contact.law} contact (kH = {self.contact_stiffness / 1e6:.2f} MN/m), "
+            f"dt = {self.settings.dt * 1e6:g} us, {self.settings.revolutions:g} revolutions",
+            f"  static load        {m['static_load_N'] / 1e3:9.2f} kN",
+            f"  peak contact force {m['contact_force_max_N'] / 1e3:9.2f} kN "
+            f"({m['contact_force_max_N'] / m['static_load_N']:.2f} x static)",
+            f"  min contact force  {m['contact_force_min_N'] / 1e3:9.2f} kN",
+            f"  peak dynamic force {m['dynamic_force_max_N'] / 1e3:9.2f} kN",
+            f"  loss of contact    {m['contact_loss_time_s'] * 1e3:9.3f} ms",
+            f"  carbody accel. max {m['carbody_acceleration_max_m_s2']:9.3f} m/s^2",
+            f"  suspension         {'slipped' if m['suspension_slipped'] else 'stayed locked'}"
+            f" ({m['stick_to_slip_transitions']} stick->slip transitions)",
+        ]
+        return "\n".join(lines)

@@ -1,0 +1,287 @@
+"""Infinite Euler-Bernoulli rail on pad / sleeper / ballast, seen from a load moving at speed V.
+
+Model (paper Eqs. 5-6 and 16-17, read as in NOTES item 3)::
+
+    EI w'''' + m w_tt + cp (w - ws)_t + kp (w - ws) = F(t) delta(x1 - V t)
+    ms ws_tt + cb ws_t + kb ws + cp (ws - w)_t + kp (ws - w) = 0
+
+A travelling wave ``exp(i(k x1 + omega t))`` sees the dynamic stiffness per unit length
+
+    D(k, omega) = EI k^4 - m omega^2 + Kp Ks / (Kp + Ks),
+    Kp = kp + i omega cp,   Ks = kb + i omega cb - ms omega^2.
+
+Two independent routes to the response at the moving contact point are implemented:
+
+* :func:`receptance` -- frequency domain, moving frame (Eq. 16): a load ``F exp(i Omega t)`` riding
+  at speed V excites ``omega = Omega - k V``, and the displacement under it is
+  ``alpha(Omega) = (1/2 pi) int dk / D(k, Omega - k V)``, evaluated exactly by residues of a
+  polynomial in k of degree 6.
+* :func:`green_function` -- time domain: the rail displacement under the load at time t after a unit
+  impulse is ``g(t) = (1/pi) int_0^inf cos(k V t) h_k(t) dk``, where ``h_k`` is the impulse response of
+  wavenumber k (a 2-DOF rail/sleeper oscillator). Each ``h_k`` is integrated exactly in time
+  (matrix exponential), twice, giving the ramp response ``R(t) = int_0^t int_0^s g``; the convolution
+  weights for a piecewise-linear force follow from second differences of R. This treats the
+  ``sqrt(t)`` start of ``g`` exactly, which point samples of ``g`` would not.
+
+References
+----------
+Paper: "Dynamic behaviour of a freight wagon with wheel flat when running on the track" (seed paper).
+Knothe & Grassie, "Modelling of railway track and vehicle/track interaction at high frequencies",
+Vehicle System Dynamics 22 (1993) 209-262 (moving-frame receptance of a continuously supported rail).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.polynomial.polynomial as npoly
+from numpy.typing import NDArray
+from scipy.linalg import expm
+from scipy.optimize import minimize_scalar
+
+from .params import Track
+
+FloatArray = NDArray[np.float64]
+
+
+def dynamic_stiffness(track: Track, k: FloatArray | float, omega: FloatArray | complex) -> NDArray[np.complex128]:
+    """D(k, omega) of the rail on its foundation [N/m^2] for a wave exp(i(k x + omega t)).
+
+    Parameters
+    ----------
+    k : wavenumber [rad/m]
+    omega : circular frequency in the fixed frame [rad/s]
+    """
+    k = np.asarray(k, dtype=float)
+    omega = np.asarray(omega, dtype=complex)
+    kp = track.pad_stiffness + 1j * omega * track.pad_damping
+    ks = track.ballast_stiffness + 1j * omega * track.ballast_damping - track.sleeper_mass * omega**2
+    return np.asarray(track.bending_stiffness * k**4 - track.rail_mass * omega**2 + kp * ks / (kp + ks))
+
+
+def receptance(track: Track, speed: float, omega: FloatArray | float) -> NDArray[np.complex128]:
+    """Point receptance of the rail under a harmonic load riding at ``speed`` [m/N].
+
+    ``alpha(Omega) = (1/2 pi) int_{-inf}^{inf} dk / D(k, Omega - k V)`` (moving frame, Eq. 16), closed
+    in the upper half k-plane: ``alpha = i sum Res``. With ``omega = Omega - k V``,
+    ``1/D = (Kp + Ks) / P(k)`` with P a polynomial of degree 6 in k (4 when V = 0).
+
+    Parameters
+    ----------
+    speed : V [m/s]
+    omega : Omega, frequency of the load as seen riding with it [rad/s]
+
+    Returns
+    -------
+    alpha : complex receptance [m/N], same shape as ``omega``; the response to ``F exp(i Omega t)``
+        is ``alpha F exp(i Omega t)``.
+    """
+    om = np.asarray(omega, dtype=float)
+    out = np.empty(om.shape, dtype=complex)
+    V = float(speed)
+    EI, m = track.bending_stiffness, track.rail_mass
+    for idx, Om in np.ndenumerate(om):
+        # polynomials in k, coefficients in increasing order; w = Om - V k
+        w = np.array([Om, -V], dtype=complex)
+        kp = np.array([track.pad_stiffness, 0.0], dtype=complex) + 1j * track.pad_damping * w
+        ks = npoly.polysub(
+            npoly.polyadd([track.ballast_stiffness], 1j * track.ballast_damping * w),
+            track.sleeper_mass * npoly.polymul(w, w),
+        )
+        rail = npoly.polyadd(np.array([0, 0, 0, 0, EI], dtype=complex), -m * npoly.polymul(w, w))
+        rail = npoly.polyadd(rail, kp)
+        num = npoly.polyadd(kp, ks)
+        den = npoly.polysub(npoly.polymul(rail, num), npoly.polymul(kp, kp))
+        den = np.trim_zeros(den, "b")
+        num = np.trim_zeros(num, "b")
+        roots = npoly.polyroots(den)
+        dden = npoly.polyder(den)
+        upper = roots[roots.imag > 0]
+        out[idx] = 1j * np.sum(npoly.polyval(upper, num) / npoly.polyval(upper, dden))
+    return out
+
+
+def dispersion_branches(track: Track, k: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Undamped free-wave frequencies of the track, lower and upper branch [rad/s].
+
+    Solves ``(EI k^4 + kp - m w^2)(kp + kb - ms w^2) = kp^2`` for ``w^2`` at each wavenumber k [rad/m].
+    The lower branch (rail and sleepers on the ballast) starts at the full-track cut-on frequency and
+    flattens towards the sleeper frequency sqrt((kp + kb) / ms); the upper branch (rail on the pads)
+    grows like sqrt(EI / m) k^2.
+    """
+    EI, m, ms = track.bending_stiffness, track.rail_mass, track.sleeper_mass
+    kp, kb = track.pad_stiffness, track.ballast_stiffness
+    a = EI * np.asarray(k, dtype=float) ** 4 + kp
+    b = a * ms + (kp + kb) * m
+    c = a * (kp + kb) - kp**2
+    disc = np.sqrt(b * b - 4 * m * ms * c)
+    return np.sqrt((b - disc) / (2 * m * ms)), np.sqrt((b + disc) / (2 * m * ms))
+
+
+def critical_speed(track: Track) -> float:
+    """Critical speed of a constant moving load on the undamped track [m/s].
+
+    The steady response to a load moving at V is resonant when the line ``w = V k`` touches a
+    dispersion branch (:func:`dispersion_branches`), i.e. at a local minimum of a phase speed
+    ``w(k)/k``; the critical speed is the lowest such minimum over both branches. For ballasted track
+    the lower branch is bounded (continuous sleeper layer without shear) and its phase speed falls
+    monotonically, so the minimum lies on the upper branch, near ``(4 EI kp / m^2)^(1/4)``; as the
+    sleeper mass vanishes the lower branch becomes the Winkler beam, ``(4 EI kf / m^2)^(1/4)``.
+    """
+    logk = np.linspace(np.log(1e-3), np.log(1e3), 1200)
+    best = np.inf
+    for branch in (0, 1):
+
+        def phase_speed(x: float, branch: int = branch) -> float:
+            return float(dispersion_branches(track, np.array([np.exp(x)]))[branch][0] / np.exp(x))
+
+        c = dispersion_branches(track, np.exp(logk))[branch] / np.exp(logk)
+        for i in np.nonzero((c[1:-1] < c[:-2]) & (c[1:-1] <= c[2:]))[0] + 1:
+            res = minimize_scalar(phase_speed, bounds=(logk[i - 1], logk[i + 1]), method="bounded")
+            best = min(best, float(res.fun), float(c[i]))
+    return float(best)
+
+
+def wavenumber_nodes(track: Track, n_nodes: int, k_max: float) -> tuple[FloatArray, FloatArray]:
+    """Gauss-Legendre nodes and weights on [0, k_max] for the wavenumber integral [rad/m].
+
+    Panels of 8 nodes: a third of them uniform up to 14 beta (beta = (kf / 4 EI)^(1/4), the track's
+    characteristic wavenumber), the rest geometric up to k_max. Above 14 beta the rail is nearly free
+    and its modes ring at ``sqrt(EI/m) k^2``, so the integrand oscillates fast in k during the first
+    milliseconds; those panels set the accuracy of the early weights (see the convergence tests).
+    """
+    beta = (track.static_foundation_stiffness / (4 * track.bending_stiffness)) ** 0.25
+    n_pan = max(n_nodes // 8, 4)
+    n_uni = max(n_pan // 3, 1)
+    k1 = min(14 * beta, 0.5 * k_max)
+    edges = np.concatenate([np.linspace(0, k1, n_uni + 1), np.geomspace(k1, k_max, n_pan - n_uni + 1)[1:]])
+    x, w = np.polynomial.legendre.leggauss(8)
+    a, b = edges[:-1, None], edges[1:, None]
+    nodes = (0.5 * (b - a) * x + 0.5 * (b + a)).ravel()
+    weights = (0.5 * (b - a) * w).ravel()
+    return nodes, weights
+
+
+def _augmented_matrices(track: Track, speed: float, k: FloatArray) -> NDArray[np.complex128]:
+    """State matrices, one per wavenumber, for y = [w, ws, w_t, ws_t, S, R] shifted by exp(i k V t).
+
+    ``exp(i k V t) h_k(t)`` is the rail displacement of the system ``A_k + i k V``; S and R integrate it
+    once and twice in time.
+    """
+    EI, m, ms = track.bending_stiffness, track.rail_mass, track.sleeper_mass
+    kp, cp, kb, cb = track.pad_stiffness, track.pad_damping, track.ballast_stiffness, track.ballast_damping
+    n = k.size
+    A = np.zeros((n, 6, 6), dtype=complex)
+    A[:, 0, 2] = A[:, 1, 3] = 1.0
+    A[:, 2, 0] = -(EI * k**4 + kp) / m
+    A[:, 2, 1] = kp / m
+    A[:, 2, 2] = -cp / m
+    A[:, 2, 3] = cp / m
+    A[:, 3, 0] = kp / ms
+    A[:, 3, 1] = -(kp + kb) / ms
+    A[:, 3, 2] = cp / ms
+    A[:, 3, 3] = -(cp + cb) / ms
+    for i in range(4):
+        A[:, i, i] += 1j * k * speed
+    A[:, 4, 0] = 1.0
+    A[:, 5, 4] = 1.0
+    return A
+
+
+def response_histories(
+    track: Track, speed: float, dt: float, n_steps: int, n_nodes: int = 768, k_max: float = 300.0, block: int = 200
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Impulse, step and ramp responses at the moving contact point on t = 0, dt, ..., n_steps dt.
+
+    Each wavenumber is advanced exactly by its matrix exponential; the k integral is a Gauss-Legendre
+    sum on [0, k_max] (:func:`wavenumber_nodes`). The part of the rail beyond k_max responds
+    quasi-statically (modal frequency far above 1/dt) and is **not** included here; see
+    :func:`green_function`.
+
+    Returns
+    -------
+    g : impulse response [m/(N s)]
+    S : step response [m/N]
+    R : ramp response, int_0^t S [m s/N]
+    """
+    k, wk = wavenumber_nodes(track, n_nodes, k_max)
+    A = _augmented_matrices(track, speed, k)
+    phi = expm(A * dt)  # (nk, 6, 6), exact one-step propagator
+    # rows 0 (g), 4 (S), 5 (R) of phi^j for j = 0..block-1
+    powers = np.empty((k.size, block, 6, 6), dtype=complex)
+    powers[:, 0] = np.eye(6)
+    for j in range(1, block):
+        powers[:, j] = phi @ powers[:, j - 1]
+    rows = powers[:, :, [0, 4, 5], :]  # (nk, block, 3, 6)
+    jump = phi @ powers[:, block - 1]  # phi^block
+    y = np.zeros((k.size, 6), dtype=complex)
+    y[:, 2] = 1.0 / track.rail_mass  # unit impulse: rail velocity jumps by 1/m
+    n_blocks = -(-(n_steps + 1) // block)
+    out = np.empty((n_blocks * block, 3))
+    for b in range(n_blocks):
+        vals = np.einsum("kbrj,kj->kbr", rows, y)
+        out[b * block : (b + 1) * block] = np.einsum("k,kbr->br", wk, vals.real) / np.pi
+        y = np.einsum("kij,kj->ki", jump, y)
+    out = out[: n_steps + 1]
+    return out[:, 0], out[:, 1], out[:, 2]
+
+
+@dataclass(frozen=True)
+class GreenFunction:
+    """Discrete track Green's function at the moving contact point.
+
+    The rail displacement under the wheel at step n, for a contact force interpolated linearly between
+    steps, is ``w[n] = sum_{j=0}^{M} weights[j] * dQ[n - j]`` (Eq. 18 through the convolution).
+
+    Attributes
+    ----------
+    speed : V [m/s]
+    dt : time step [s]
+    weights : convolution weights c_j [m/N], j = 0..M
+    step : step response S(j dt) [m/N], j = 0..M
+    quasi_static : compliance of the rail beyond the largest wavenumber, included in ``weights[0]`` [m/N]
+    """
+
+    speed: float
+    dt: float
+    weights: FloatArray
+    step: FloatArray
+    quasi_static: float
+
+    @property
+    def memory(self) -> float:
+        """Length of the kept response [s]."""
+        return (self.weights.size - 1) * self.dt
+
+    @property
+    def static_compliance(self) -> float:
+        """Sum of the weights: displacement under a constant unit load after the memory [m/N]."""
+        return float(np.sum(self.weights))
+
+
+def green_function(
+    track: Track, speed: float, dt: float, memory: float = 0.1, n_nodes: int = 768, k_max: float = 300.0
+) -> GreenFunction:
+    """Convolution weights of the track at the moving contact point for a piecewise-linear force.
+
+    For the hat function centred on step j, ``c_j = (R((j+1) dt) - 2 R(j dt) + R((j-1) dt)) / dt`` with
+    R the ramp response (R = 0 for t <= 0). Wavenumbers above ``k_max`` add the quasi-static
+    compliance ``(1/pi) int_{k_max}^inf dk / (EI k^4) = 1 / (3 pi EI k_max^3)`` to ``c_0``.
+
+    Parameters
+    ----------
+    speed : V [m/s]
+    dt : time step [s]
+    memory : kept length of the response [s]
+    n_nodes : wavenumber quadrature nodes [-]
+    k_max : end of the wavenumber quadrature [rad/m]
+    """
+    n = int(round(memory / dt))
+    g, S, R = response_histories(track, speed, dt, n + 1, n_nodes, k_max)
+    Rm = np.concatenate([[0.0], R])  # R at -dt, 0, dt, ...
+    weights = (Rm[2:] - 2 * Rm[1:-1] + Rm[:-2]) / dt
+    q = 1.0 / (3 * np.pi * track.bending_stiffness * k_max**3)
+    weights = weights[: n + 1].copy()
+    weights[0] += q
+    return GreenFunction(speed=float(speed), dt=float(dt), weights=weights, step=S[: n + 1] + q, quasi_static=q)

@@ -1,0 +1,67 @@
+"""Whole-model checks that do not depend on our numbers: equilibrium, balance laws, the contact law."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import wheelflat
+from wheelflat.contact import static_deflection
+from wheelflat.params import Contact, Flat
+
+
+def test_no_flat_stays_at_static_equilibrium():
+    res = wheelflat.simulate(flat=Flat(depth=0.0), revolutions=0.3)
+    s = res.series
+    assert np.max(np.abs(s["Q"] - res.wagon.static_load)) <= 1e-9 * res.wagon.static_load
+    assert np.all(s["stuck"]) and np.max(np.abs(s["zc"])) == 0.0
+
+
+@pytest.mark.parametrize("law", ["linear", "hertz"])
+def test_contact_law_and_no_tension_hold_at_every_step(law):
+    # Deep flat: contact is lost and regained. At every step either Q > 0 and Q follows the contact law
+    # of the compression delta_o + zw - rail - r (Eq. 18), or Q = 0 and the wheel is off the rail.
+    res = wheelflat.simulate(flat=Flat(depth=0.6e-3), contact=law, revolutions=0.6)
+    s, Qo, kH = res.series, res.wagon.static_load, res.contact_stiffness
+    delta_o = Qo / kH if law == "linear" else static_deflection(Qo, res.contact.hertz_constant)
+    delta = delta_o + s["zw"] - s["rail"] - s["r"]
+    assert np.all(s["Q"] >= 0)
+    on = s["Q"] > 0
+    assert (~on).sum() > 10  # contact was lost
+    assert np.all(delta[~on] <= 1e-15)
+    law_Q = kH * delta[on] if law == "linear" else res.contact.hertz_constant * delta[on] ** 1.5
+    assert np.allclose(s["Q"][on], law_Q, rtol=1e-10, atol=1e-6)
+
+
+def test_momentum_balance_of_the_wagon():
+    # Friction is internal: (Mc vc + Mw vw)(t) = -int_0^t dQ dt. Velocity Verlet with the trapezoid rule
+    # conserves this exactly, and the stick/slip projections conserve momentum, so only rounding remains.
+    res = wheelflat.simulate(wagon="esx-empty", flat=Flat(depth=0.4e-3), revolutions=1.0)
+    s, w = res.series, res.wagon
+    p = w.carbody_mass * s["vc"] + w.wheel_mass * s["vw"]
+    impulse = -np.concatenate([[0.0], np.cumsum(0.5 * (s["dQ"][1:] + s["dQ"][:-1]) * res.settings.dt)])
+    assert res.metrics["suspension_slipped"]
+    assert np.max(np.abs(p - impulse)) < 1e-9 * np.max(np.abs(impulse))
+
+
+def test_rail_displacement_is_green_convolution_of_the_force():
+    # The stored rail displacement equals an independent np.convolve of the force with the weights.
+    res = wheelflat.simulate(revolutions=0.6)
+    from wheelflat.solver import track_green_function
+
+    G = track_green_function(res.track, res.speed, res.settings)
+    w = np.convolve(res.series["dQ"], G.weights)[: res.series["dQ"].size]
+    assert np.allclose(res.series["rail"], w, rtol=0, atol=1e-12 * np.max(np.abs(w)))
+
+
+def test_results_are_bitwise_reproducible():
+    a = wheelflat.simulate(revolutions=0.6).series
+    b = wheelflat.simulate(revolutions=0.6).series
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def test_contact_stiffness_override_is_used():
+    a = wheelflat.simulate(wagon="esx-empty", revolutions=0.6)
+    b = wheelflat.simulate(wagon="esx-empty", contact=Contact(stiffness=770.34e6), revolutions=0.6)
+    assert b.contact_stiffness == 770.34e6 and a.contact_stiffness != b.contact_stiffness
+    assert a.metrics["contact_force_max_N"] != b.metrics["contact_force_max_N"]

@@ -1,0 +1,125 @@
+"""The command-line contract: names, JSON keys and types, files, exit codes."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+import xarray as xr
+
+from wheelflat.cli import main
+
+KEYS = {
+    "contact_force_max_N": float,
+    "contact_force_min_N": float,
+    "dynamic_force_max_N": float,
+    "static_load_N": float,
+    "contact_loss_time_s": float,
+    "carbody_acceleration_max_m_s2": float,
+    "suspension_slipped": bool,
+    "stick_to_slip_transitions": int,
+}
+
+
+def test_run_json_keys_and_types(capsys):
+    assert main(["run", "--json", "--revolutions", "0.6"]) == 0
+    out = capsys.readouterr().out
+    doc = json.loads(out)  # exactly one JSON object
+    for key, typ in KEYS.items():
+        assert type(doc[key]) is typ, key
+    assert doc["static_load_N"] == 100e3
+    assert doc["parameters"]["settings"]["dt"] == 1e-5
+
+
+def test_run_units_km_h_and_mm(capsys):
+    assert (
+        main(
+            [
+                "run",
+                "--json",
+                "--speed",
+                "80",
+                "--flat-depth",
+                "0.4",
+                "--flat-length",
+                "50",
+                "--contact",
+                "hertz",
+                "--revolutions",
+                "0.6",
+                "--wagon",
+                "esx-empty",
+            ]
+        )
+        == 0
+    )
+    doc = json.loads(capsys.readouterr().out)
+    p = doc["parameters"]
+    assert p["speed_m_s"] == pytest.approx(80 / 3.6)
+    assert p["flat"] == {"depth": pytest.approx(0.4e-3), "length": pytest.approx(0.05)}
+    assert p["contact"]["law"] == "hertz" and p["wagon"]["name"] == "esx-empty"
+
+
+def test_run_writes_dataset_and_plot(tmp_path, capsys):
+    assert main(["run", "--revolutions", "0.6", "--out", str(tmp_path), "--plot"]) == 0
+    assert "peak contact force" in capsys.readouterr().out
+    for name in ("run.nc", "run.csv", "run.json", "run.png"):
+        assert (tmp_path / name).stat().st_size > 0
+    ds = xr.open_dataset(tmp_path / "run.nc")
+    assert ds["Q"].attrs["units"] == "N" and ds["t"].attrs["units"] == "s"
+    params = json.loads(ds.attrs["parameters_json"])
+    assert params["wagon"]["carbody_mass"] == 9350.0 and params["settings"]["revolutions"] == 0.6
+    assert ds.attrs["metric_contact_force_max_N"] == pytest.approx(float(ds["Q"].max()))
+    ds.close()
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["run", "--wagon", "esx-loded"], "esx-loded"),
+        (["run", "--track", "slab"], "slab"),
+        (["run", "--speed", "3000"], "speed"),
+        (["run", "--speed", "-5"], "speed"),
+        (["run", "--dt", "1e-4"], "solver.dt"),
+        (["run", "--flat-depth", "60", "--flat-length", "0.2"], "swapped"),
+        (["run", "--contact", "elastic"], "contact"),
+        (["run", "--revolutions", "0"], "revolutions"),
+        (["run", "--speed", "fast"], "speed"),
+        (["run", "--plot"], "--out"),
+        (["run", "--no-such-flag"], "no-such-flag"),
+    ],
+)
+def test_user_errors_exit_2_with_one_line(args, needle, capsys):
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert "Traceback" not in err
+    lines = [ln for ln in err.splitlines() if not ln.startswith("warning:")]
+    assert len(lines) == 1 and needle in lines[0]
+
+
+def test_console_script_exit_code_and_no_traceback():
+    proc = subprocess.run(
+        [sys.executable, "-m", "wheelflat", "run", "--wagon", "nope"], capture_output=True, text=True, check=False
+    )
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr and "unknown wagon preset 'nope'" in proc.stderr
+
+
+def test_presets_lists_values_and_sources(capsys):
+    assert main(["presets"]) == 0
+    out = capsys.readouterr().out
+    for text in ("esx-loaded", "esx-empty", "ballasted-concrete", "9350", "2100", "2.1e+11", "seed paper"):
+        assert text in out
+
+
+@pytest.mark.slow
+def test_reproduce_writes_its_files(tmp_path, capsys):
+    assert main(["reproduce", "--out", str(tmp_path)]) == 0
+    for i in range(4, 9):
+        assert (tmp_path / f"fig{i}.png").stat().st_size > 10_000
+        assert (tmp_path / f"fig{i}.csv").stat().st_size > 100
+    summary = (tmp_path / "summary.md").read_text()
+    for number in ("169 kN", "273 kN", "470 kN", "1120.44", "770.34", "50-60 km/h"):
+        assert number in summary

@@ -45,6 +45,9 @@ def run(
     flat_depth: Annotated[float, typer.Option(help="Flat depth e [mm].")] = 0.2,
     flat_length: Annotated[float, typer.Option(help="Flat length 2l [mm].")] = 60.0,
     contact: Annotated[str, typer.Option(help="Contact law: linear (Eq. 8) or hertz.")] = "linear",
+    contact_stiffness: Annotated[
+        float | None, typer.Option(help="Linear contact stiffness kH [MN/m] instead of Eqs. (9)-(10).")
+    ] = None,
     revolutions: Annotated[float, typer.Option(help="Simulated window [wheel revolutions].")] = 2.0,
     dt: Annotated[float | None, typer.Option(help="Time step [s] (default 1e-5).")] = None,
     out: Annotated[Path | None, typer.Option(help="Folder for run.nc, run.csv, run.json (and run.png).")] = None,
@@ -64,7 +67,10 @@ def run(
         track=track,
         speed=speed / 3.6,
         flat=Flat(depth=flat_depth * 1e-3, length=flat_length * 1e-3),
-        contact=Contact(law=contact),  # type: ignore[arg-type]
+        contact=Contact(
+            law=contact,  # type: ignore[arg-type]
+            stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
+        ),
         settings=settings,
     )
     files: list[str] = []

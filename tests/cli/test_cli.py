@@ -62,6 +62,12 @@ def test_run_units_km_h_and_mm(capsys):
     assert p["contact"]["law"] == "hertz" and p["wagon"]["name"] == "esx-empty"
 
 
+def test_run_contact_stiffness_override_in_MN_per_m(capsys):
+    assert main(["run", "--json", "--wagon", "esx-empty", "--contact-stiffness", "770.34", "--revolutions", "0.6"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["contact_stiffness_N_m"] == pytest.approx(770.34e6)
+
+
 def test_run_writes_dataset_and_plot(tmp_path, capsys):
     assert main(["run", "--revolutions", "0.6", "--out", str(tmp_path), "--plot"]) == 0
     assert "peak contact force" in capsys.readouterr().out

@@ -9,6 +9,15 @@ import pytest
 from wheelflat import presets
 
 
+@pytest.fixture(autouse=True, scope="session")
+def _private_kernel_cache(tmp_path_factory):
+    # the fast solver's disk cache goes to a fresh folder, not the user's
+    mp = pytest.MonkeyPatch()
+    mp.setenv("WHEELFLAT_CACHE_DIR", str(tmp_path_factory.mktemp("kernel-cache")))
+    yield
+    mp.undo()
+
+
 @pytest.fixture(autouse=True)
 def _quiet_friction_warning():
     # The paper's presets have mu_s < mu_c (NOTES item 6); the warning is tested on its own.

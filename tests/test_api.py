@@ -60,9 +60,11 @@ def test_green_function_can_be_reused():
     from wheelflat.solver import track_green_function
 
     s = SolverSettings(revolutions=0.6)
-    res = wheelflat.simulate(settings=s)
+    res = wheelflat.simulate(settings=s, solver="reference")
     G = track_green_function(res.track, res.speed, s)
-    res2 = wheelflat.simulate(settings=s, green=G)
+    res2 = wheelflat.simulate(settings=s, green=G, solver="reference")
     assert np.array_equal(res.series["Q"], res2.series["Q"])
     with pytest.raises(ParameterError, match="green function"):
-        wheelflat.simulate(settings=s, speed=20.0, green=G)
+        wheelflat.simulate(settings=s, speed=20.0, green=G, solver="reference")
+    with pytest.raises(ParameterError, match="green="):
+        wheelflat.simulate(settings=s, green=G, solver="fast")

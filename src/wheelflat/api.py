@@ -9,7 +9,7 @@ from .results import Result
 from .solver import solve_reference
 from .track import GreenFunction
 
-SOLVERS = ("reference",)
+SOLVERS = ("fast", "reference")
 
 
 def simulate(
@@ -22,7 +22,8 @@ def simulate(
     settings: SolverSettings | None = None,
     dt: float | None = None,
     revolutions: float | None = None,
-    solver: str = "reference",
+    solver: str = "fast",
+    metrics_only: bool = False,
     green: GreenFunction | None = None,
 ) -> Result:
     """Simulate a wagon with a wheel flat running on the track; SI units throughout.
@@ -35,8 +36,10 @@ def simulate(
     flat : the flat, default ``Flat()``: depth 0.2 mm, length 60 mm
     contact : ``"linear"``, ``"hertz"`` or a :class:`Contact`
     settings : solver settings; ``dt`` [s] and ``revolutions`` [-] override single fields of it
-    solver : ``"reference"``
-    green : precomputed track Green's function for this (track, speed, dt), to reuse across runs
+    solver : ``"fast"`` (compiled, recursive track memory; the default) or ``"reference"`` (the short,
+        direct solver that the fast one is tested against)
+    metrics_only : keep only the metrics, not the time series (fast solver; memory independent of the window)
+    green : for the reference solver, a precomputed Green's function for this (track, speed, dt)
 
     Returns
     -------
@@ -60,7 +63,20 @@ def simulate(
         s = s.replace(dt=dt)
     if revolutions is not None:
         s = s.replace(revolutions=revolutions)
-    series = solve_reference(wagon=w, track=tr, contact=c, flat=f, speed=speed, settings=s, green=green)
+    metrics: dict[str, object] | None = None
+    if solver == "fast":
+        from .fast import solve_fast
+
+        if green is not None:
+            raise ParameterError("green= is for solver='reference'; the fast solver caches its own track kernel")
+        series = solve_fast(wagon=w, track=tr, contact=c, flat=f, speed=speed, settings=s, keep_series=not metrics_only)
+        metrics = series.pop("metrics")
+        if not metrics_only:
+            metrics = None  # computed from the series, like the reference solver's
+    else:
+        if metrics_only:
+            raise ParameterError("metrics_only=True needs solver='fast'")
+        series = solve_reference(wagon=w, track=tr, contact=c, flat=f, speed=speed, settings=s, green=green)
     return Result(
         wagon=w,
         track=tr,
@@ -71,4 +87,5 @@ def simulate(
         contact_stiffness=linear_stiffness(w.static_load, c),
         series=series,
         solver=solver,
+        accumulated=metrics,
     )

@@ -50,6 +50,7 @@ def run(
     ] = None,
     revolutions: Annotated[float, typer.Option(help="Simulated window [wheel revolutions].")] = 2.0,
     dt: Annotated[float | None, typer.Option(help="Time step [s] (default 1e-5).")] = None,
+    solver: Annotated[str, typer.Option(help="fast (compiled, default) or reference (direct convolution).")] = "fast",
     out: Annotated[Path | None, typer.Option(help="Folder for run.nc, run.csv, run.json (and run.png).")] = None,
     plot: Annotated[bool, typer.Option("--plot", help="With --out: also write run.png.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object of metrics on stdout.")] = False,
@@ -72,6 +73,7 @@ def run(
             stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
         ),
         settings=settings,
+        solver=solver,
     )
     files: list[str] = []
     if out is not None:
@@ -92,14 +94,17 @@ def run(
 @app.command()
 def reproduce(
     out: Annotated[Path, typer.Option(help="Folder for fig4..fig8 (.png, .csv) and summary.md.")] = Path("figs"),
-    workers: Annotated[int | None, typer.Option(help="Processes for the runs (default: all CPUs).")] = None,
+    workers: Annotated[
+        int | None, typer.Option(help="Processes for the runs (default: 1 for fast, all CPUs for reference).")
+    ] = None,
     dt: Annotated[float | None, typer.Option(help="Time step [s] (default 1e-5).")] = None,
+    solver: Annotated[str, typer.Option(help="fast (default) or reference.")] = "fast",
 ) -> None:
     """Make the seed paper's Figs. 4-8, their data, and a summary beside the paper's numbers."""
     from .reproduce import reproduce as make
 
     settings = SolverSettings() if dt is None else SolverSettings(dt=dt)
-    for p in make(out, settings=settings, workers=workers):
+    for p in make(out, settings=settings, workers=workers, solver=solver):
         print(f"wrote {p}")
 
 

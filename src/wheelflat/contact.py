@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from .params import Contact
 
 
@@ -55,11 +57,12 @@ def contact_force(
         return stiffness * d / (1.0 + stiffness * compliance)  # Eq. (18) solved for Q
     # Hertz: F(Q) = Q - CH (d - c Q)^1.5 is increasing and concave on [0, d/c]; Newton from the
     # uncoupled value converges monotonically.
-    q = hertz_constant * d**1.5
+    q = hertz_constant * d * math.sqrt(d)
     for _ in range(50):
         s = max(d - compliance * q, 0.0)
-        f = q - hertz_constant * s**1.5
-        fp = 1.0 + 1.5 * hertz_constant * compliance * s**0.5
+        root = math.sqrt(s)
+        f = q - hertz_constant * s * root
+        fp = 1.0 + 1.5 * hertz_constant * compliance * root
         step = f / fp
         q -= step
         if abs(step) <= 1e-13 * q:

@@ -19,7 +19,7 @@ from . import __version__, plots, presets
 from .api import simulate
 from .contact import linear_stiffness
 from .flat import flat_excitation
-from .params import Contact, Flat, SolverSettings
+from .params import Contact, Flat, ParameterError, SolverSettings
 from .results import Result, _write_atomic
 
 SPEEDS_KMH = np.arange(10.0, 121.0, 10.0)
@@ -49,8 +49,11 @@ def _map(fn: Callable[[dict[str, Any]], Any], cases: list[dict[str, Any]], worke
         return list(pool.map(fn, cases))
 
 
-def _case_args(wagon: str, speed_kmh: float, depth_mm: float = 0.2, law: str = "linear", **kw: Any) -> dict[str, Any]:
+def _case_args(
+    wagon: str, speed_kmh: float, depth_mm: float = 0.2, law: str = "linear", solver: str = "fast", **kw: Any
+) -> dict[str, Any]:
     return {
+        "solver": solver,
         "wagon": wagon,
         "speed": speed_kmh / 3.6,
         "flat": Flat(depth=depth_mm * 1e-3, length=60e-3),
@@ -68,25 +71,30 @@ def _series_frame(res: Result, names: list[str]) -> pd.DataFrame:
     return df[[c for c in df.columns if c.split(" ")[0] in names]]
 
 
-def locking_speed(wagon: str, lo_kmh: float, hi_kmh: float, tol_kmh: float, settings: SolverSettings) -> float:
+def locking_speed(
+    wagon: str, lo_kmh: float, hi_kmh: float, tol_kmh: float, settings: SolverSettings, solver: str = "fast"
+) -> float:
     """Bisect the speed [km/h] at which the suspension first slips, between a locked and a slipping speed."""
     while hi_kmh - lo_kmh > tol_kmh:
         mid = 0.5 * (lo_kmh + hi_kmh)
-        if simulate(**_case_args(wagon, mid, settings=settings)).metrics["suspension_slipped"]:
+        if simulate(**_case_args(wagon, mid, settings=settings, solver=solver)).metrics["suspension_slipped"]:
             hi_kmh = mid
         else:
             lo_kmh = mid
     return 0.5 * (lo_kmh + hi_kmh)
 
 
-def reproduce(out_dir: str | Path, settings: SolverSettings | None = None, workers: int | None = None) -> list[Path]:
+def reproduce(
+    out_dir: str | Path, settings: SolverSettings | None = None, workers: int | None = None, solver: str = "fast"
+) -> list[Path]:
     """Make Figs. 4-8 of the seed paper in ``out_dir`` with their data and ``summary.md``.
 
     Parameters
     ----------
     out_dir : folder to write into (created)
     settings : solver settings (default :class:`SolverSettings`)
-    workers : processes for the speed sweep (default: number of CPUs)
+    workers : processes for the runs (default: 1 for the fast solver, the number of CPUs for the reference)
+    solver : ``"fast"`` or ``"reference"``
 
     Returns
     -------
@@ -95,7 +103,9 @@ def reproduce(out_dir: str | Path, settings: SolverSettings | None = None, worke
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     s = SolverSettings() if settings is None else settings
-    workers = workers or os.cpu_count() or 1
+    if solver not in ("fast", "reference"):
+        raise ParameterError(f"solver = {solver!r} is not one of fast, reference")
+    workers = workers or (1 if solver == "fast" else os.cpu_count() or 1)
     written: list[Path] = []
 
     # Fig. 4: r(x) from Eq. (13) over three circumferences
@@ -114,24 +124,24 @@ def reproduce(out_dir: str | Path, settings: SolverSettings | None = None, worke
     # Figs. 5-7 and the checks of the summary
     cases = {
         # the flat is met at 0.5 and 1.5 revolutions: stop just before the second one
-        "fig5": _case_args("esx-loaded", 40.0, settings=s.replace(revolutions=FIG5_REVOLUTIONS)),
-        "fig6": _case_args("esx-loaded", 120.0, settings=s),
-        "e02": _case_args("esx-loaded", 120.0, 0.2, settings=s),
-        "e04": _case_args("esx-loaded", 120.0, 0.4, settings=s),
-        "e06": _case_args("esx-loaded", 120.0, 0.6, settings=s),
-        "e02h": _case_args("esx-loaded", 120.0, 0.2, "hertz", settings=s),
-        "e04h": _case_args("esx-loaded", 120.0, 0.4, "hertz", settings=s),
-        "e06h": _case_args("esx-loaded", 120.0, 0.6, "hertz", settings=s),
+        "fig5": _case_args("esx-loaded", 40.0, settings=s.replace(revolutions=FIG5_REVOLUTIONS), solver=solver),
+        "fig6": _case_args("esx-loaded", 120.0, settings=s, solver=solver),
+        "e02": _case_args("esx-loaded", 120.0, 0.2, settings=s, solver=solver),
+        "e04": _case_args("esx-loaded", 120.0, 0.4, settings=s, solver=solver),
+        "e06": _case_args("esx-loaded", 120.0, 0.6, settings=s, solver=solver),
+        "e02h": _case_args("esx-loaded", 120.0, 0.2, "hertz", settings=s, solver=solver),
+        "e04h": _case_args("esx-loaded", 120.0, 0.4, "hertz", settings=s, solver=solver),
+        "e06h": _case_args("esx-loaded", 120.0, 0.6, "hertz", settings=s, solver=solver),
         "empty_printed_kH": {
-            **_case_args("esx-empty", 120.0, settings=s),
+            **_case_args("esx-empty", 120.0, settings=s, solver=solver),
             "contact": Contact(stiffness=PAPER["kH_empty_MN_m"] * 1e6),
         },
         "locked_120": {
-            **_case_args("esx-loaded", 120.0, settings=s),
+            **_case_args("esx-loaded", 120.0, settings=s, solver=solver),
             "wagon": presets.wagon("esx-loaded").replace(friction_static=1.0, friction_kinetic=1.0),
         },
     }
-    sweep = [_case_args(wn, v, settings=s) for wn in ("esx-loaded", "esx-empty") for v in SPEEDS_KMH]
+    sweep = [_case_args(wn, v, settings=s, solver=solver) for wn in ("esx-loaded", "esx-empty") for v in SPEEDS_KMH]
     results = dict(zip(cases, _map(_case, list(cases.values()), workers), strict=True))
     sweep_metrics = _map(_metrics_only, sweep, workers)
 
@@ -212,11 +222,16 @@ def reproduce(out_dir: str | Path, settings: SolverSettings | None = None, worke
     locked = loaded["speed [km/h]"][~loaded["suspension_slipped"]].to_numpy()
     lock_speed = None
     if slipping.size and locked.size and locked.max() < slipping.min():
-        lock_speed = locking_speed("esx-loaded", float(locked.max()), float(slipping.min()), 0.5, s)
+        lock_speed = locking_speed("esx-loaded", float(locked.max()), float(slipping.min()), 0.5, s, solver)
 
-    text = _summary(results, table, lock_speed, s)
+    text = _summary(results, table, lock_speed, s, solver)
     _write_atomic(out / "summary.md", lambda p: p.write_text(text))
-    meta = {"wheelflat_version": __version__, "settings": s.to_dict(), "locking_speed_km_h": lock_speed}
+    meta = {
+        "wheelflat_version": __version__,
+        "solver": solver,
+        "settings": s.to_dict(),
+        "locking_speed_km_h": lock_speed,
+    }
     _write_atomic(out / "reproduce.json", lambda p: p.write_text(json.dumps(meta, indent=2) + "\n"))
     written += [out / "summary.md", out / "reproduce.json"]
     return written
@@ -234,7 +249,9 @@ def _monotonic_from(values: np.ndarray) -> float:
     return float(SPEEDS_KMH[i])
 
 
-def _summary(results: dict[str, Result], table: pd.DataFrame, lock_speed: float | None, s: SolverSettings) -> str:
+def _summary(
+    results: dict[str, Result], table: pd.DataFrame, lock_speed: float | None, s: SolverSettings, solver: str
+) -> str:
     m = {k: v.metrics for k, v in results.items()}
     kN = 1e-3
     Qo_l = m["e02"]["static_load_N"]
@@ -353,7 +370,7 @@ def _summary(results: dict[str, Result], table: pd.DataFrame, lock_speed: float 
     lines = [
         "# wheelflat reproduction of the seed paper",
         "",
-        f"wheelflat {__version__}; reference solver, dt = {s.dt * 1e6:g} us, Green's function memory "
+        f"wheelflat {__version__}; {solver} solver, dt = {s.dt * 1e6:g} us, Green's function memory "
         f"{s.memory * 1e3:g} ms, {s.wavenumbers} wavenumbers up to {s.max_wavenumber:g} rad/m; "
         "E = 210 GPa (NOTES item 1), g = 10 m/s^2, kH from Eqs. (9)-(10) unless stated, flat 2l = 60 mm. "
         f"Windows: two revolutions (Fig. 5: {FIG5_REVOLUTIONS}, the first rotation and a half up to the second flat). "

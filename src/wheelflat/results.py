@@ -72,8 +72,10 @@ class Result:
     wagon, track, contact, flat, settings : everything that made the run
     speed : V [m/s]
     contact_stiffness : kH used [N/m]
-    series : time series on ``series["t"]`` [s], see :data:`VARIABLES` for names and units
+    series : time series on ``series["t"]`` [s], see :data:`VARIABLES` for names and units; empty
+        for a metrics-only run
     solver : name of the solver that produced it
+    accumulated : the solver's own metrics of a metrics-only run (None when there are series)
     """
 
     wagon: Wagon
@@ -85,24 +87,38 @@ class Result:
     contact_stiffness: float
     series: dict[str, np.ndarray]
     solver: str = "reference"
+    accumulated: dict[str, Any] | None = None
 
     @property
     def metrics(self) -> dict[str, Any]:
         """Summary numbers of the run, keyed as in :data:`METRICS` (SI units, key names carry them)."""
-        s = self.series
-        stuck = s["stuck"].astype(bool)
-        return {
-            "contact_force_max_N": float(np.max(s["Q"])),
-            "contact_force_min_N": float(np.min(s["Q"])),
-            "dynamic_force_max_N": float(np.max(s["dQ"])),
+        if self.series:
+            s = self.series
+            stuck = s["stuck"].astype(bool)
+            m = {
+                "contact_force_max_N": float(np.max(s["Q"])),
+                "contact_force_min_N": float(np.min(s["Q"])),
+                "dynamic_force_max_N": float(np.max(s["dQ"])),
+                "contact_loss_time_s": float(np.count_nonzero(s["Q"] == 0.0) * self.settings.dt),
+                "carbody_acceleration_max_m_s2": float(np.max(np.abs(s["ac"]))),
+                "suspension_slipped": bool(not np.all(stuck)),
+                "stick_to_slip_transitions": int(np.count_nonzero(stuck[:-1] & ~stuck[1:])),
+            }
+        elif self.accumulated is not None:
+            m = dict(self.accumulated)
+        else:
+            raise ValueError("result has neither series nor metrics")
+        order = list(METRICS)
+        m |= {
             "static_load_N": float(self.wagon.static_load),
             "contact_stiffness_N_m": float(self.contact_stiffness),
-            "contact_loss_time_s": float(np.count_nonzero(s["Q"] == 0.0) * self.settings.dt),
-            "carbody_acceleration_max_m_s2": float(np.max(np.abs(s["ac"]))),
-            "suspension_slipped": bool(not np.all(stuck)),
-            "stick_to_slip_transitions": int(np.count_nonzero(stuck[:-1] & ~stuck[1:])),
             "speed_km_h": float(self.speed * 3.6),
         }
+        return {key: m[key] for key in order}
+
+    def _need_series(self) -> None:
+        if not self.series:
+            raise ValueError("this is a metrics-only result (metrics_only=True): it has no time series")
 
     def provenance(self) -> dict[str, Any]:
         """Parameters and settings that made this result, as plain JSON-able data (SI)."""
@@ -122,6 +138,7 @@ class Result:
         """Time series as an :class:`xarray.Dataset` with units, metrics and provenance in attributes."""
         import xarray as xr
 
+        self._need_series()
         data = {}
         for name, (long_name, unit) in VARIABLES.items():
             values = self.series[name].astype(np.int8) if name == "stuck" else self.series[name]
@@ -140,6 +157,7 @@ class Result:
         """Time series as a :class:`pandas.DataFrame` indexed by time [s]; columns named with units."""
         import pandas as pd
 
+        self._need_series()
         cols = {f"{n} [{VARIABLES[n][1]}]": self.series[n] for n in VARIABLES}
         return pd.DataFrame(cols, index=pd.Index(self.series["t"], name="t [s]"))
 
@@ -166,6 +184,7 @@ class Result:
         """
         from .plots import plot_result
 
+        self._need_series()
         return plot_result(self, ax=ax)
 
     def summary(self) -> str:

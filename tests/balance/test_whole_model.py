@@ -9,19 +9,23 @@ import wheelflat
 from wheelflat.contact import static_deflection
 from wheelflat.params import Contact, Flat
 
+SOLVERS = ["reference", "fast"]
 
-def test_no_flat_stays_at_static_equilibrium():
-    res = wheelflat.simulate(flat=Flat(depth=0.0), revolutions=0.3)
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_no_flat_stays_at_static_equilibrium(solver):
+    res = wheelflat.simulate(flat=Flat(depth=0.0), revolutions=0.3, solver=solver)
     s = res.series
     assert np.max(np.abs(s["Q"] - res.wagon.static_load)) <= 1e-9 * res.wagon.static_load
     assert np.all(s["stuck"]) and np.max(np.abs(s["zc"])) == 0.0
 
 
+@pytest.mark.parametrize("solver", SOLVERS)
 @pytest.mark.parametrize("law", ["linear", "hertz"])
-def test_contact_law_and_no_tension_hold_at_every_step(law):
+def test_contact_law_and_no_tension_hold_at_every_step(law, solver):
     # Deep flat: contact is lost and regained. At every step either Q > 0 and Q follows the contact law
     # of the compression delta_o + zw - rail - r (Eq. 18), or Q = 0 and the wheel is off the rail.
-    res = wheelflat.simulate(flat=Flat(depth=0.6e-3), contact=law, revolutions=0.6)
+    res = wheelflat.simulate(flat=Flat(depth=0.6e-3), contact=law, revolutions=0.6, solver=solver)
     s, Qo, kH = res.series, res.wagon.static_load, res.contact_stiffness
     delta_o = Qo / kH if law == "linear" else static_deflection(Qo, res.contact.hertz_constant)
     delta = delta_o + s["zw"] - s["rail"] - s["r"]
@@ -33,10 +37,11 @@ def test_contact_law_and_no_tension_hold_at_every_step(law):
     assert np.allclose(s["Q"][on], law_Q, rtol=1e-10, atol=1e-6)
 
 
-def test_momentum_balance_of_the_wagon():
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_momentum_balance_of_the_wagon(solver):
     # Friction is internal: (Mc vc + Mw vw)(t) = -int_0^t dQ dt. Velocity Verlet with the trapezoid rule
     # conserves this exactly, and the stick/slip projections conserve momentum, so only rounding remains.
-    res = wheelflat.simulate(wagon="esx-empty", flat=Flat(depth=0.4e-3), revolutions=1.0)
+    res = wheelflat.simulate(wagon="esx-empty", flat=Flat(depth=0.4e-3), revolutions=1.0, solver=solver)
     s, w = res.series, res.wagon
     p = w.carbody_mass * s["vc"] + w.wheel_mass * s["vw"]
     impulse = -np.concatenate([[0.0], np.cumsum(0.5 * (s["dQ"][1:] + s["dQ"][:-1]) * res.settings.dt)])
@@ -45,18 +50,25 @@ def test_momentum_balance_of_the_wagon():
 
 
 def test_rail_displacement_is_green_convolution_of_the_force():
-    # The stored rail displacement equals an independent np.convolve of the force with the weights.
-    res = wheelflat.simulate(revolutions=0.6)
+    # The stored rail displacement equals an independent np.convolve of the force with the weights:
+    # the reference solver's truncated Green's function, and the fast solver's recursive kernel.
+    from wheelflat.kernel import track_kernel
     from wheelflat.solver import track_green_function
 
-    G = track_green_function(res.track, res.speed, res.settings)
-    w = np.convolve(res.series["dQ"], G.weights)[: res.series["dQ"].size]
-    assert np.allclose(res.series["rail"], w, rtol=0, atol=1e-12 * np.max(np.abs(w)))
+    ref = wheelflat.simulate(revolutions=0.6, solver="reference")
+    G = track_green_function(ref.track, ref.speed, ref.settings)
+    w = np.convolve(ref.series["dQ"], G.weights)[: ref.series["dQ"].size]
+    assert np.allclose(ref.series["rail"], w, rtol=0, atol=1e-12 * np.max(np.abs(w)))
+    fast = wheelflat.simulate(revolutions=0.6, solver="fast")
+    n = fast.series["dQ"].size
+    w = np.convolve(fast.series["dQ"], track_kernel(fast.track, fast.speed, fast.settings).weights(n))[:n]
+    assert np.allclose(fast.series["rail"], w, rtol=0, atol=1e-11 * np.max(np.abs(w)))
 
 
-def test_results_are_bitwise_reproducible():
-    a = wheelflat.simulate(revolutions=0.6).series
-    b = wheelflat.simulate(revolutions=0.6).series
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_results_are_bitwise_reproducible(solver):
+    a = wheelflat.simulate(revolutions=0.6, solver=solver).series
+    b = wheelflat.simulate(revolutions=0.6, solver=solver).series
     assert all(np.array_equal(a[k], b[k]) for k in a)
 
 

@@ -9,9 +9,10 @@ import wheelflat
 from wheelflat.params import Flat, SolverSettings
 
 
-def _runs(wagon: str, speed_kmh: float, depth_mm: float, law: str, dts):
+def _runs(wagon: str, speed_kmh: float, depth_mm: float, law: str, dts, solver: str = "reference"):
     return [
         wheelflat.simulate(
+            solver=solver,
             wagon=wagon,
             speed=speed_kmh / 3.6,
             flat=Flat(depth=depth_mm * 1e-3),
@@ -45,6 +46,8 @@ def _errors(runs, ref, name="Q"):
     ],
 )
 def test_contact_force_history_converges_at_second_order(case, min_order):
+    # the reference solver; the fast one is held to it at equal dt in tests/fast (its track kernel is
+    # refitted for each dt, which leaves a floor of ~1e-4 Qo in a convergence study of its own)
     dts = [4e-5, 2e-5, 1e-5]
     runs = _runs(*case, dts + [1.25e-6])
     err = _errors(runs[:-1], runs[-1])

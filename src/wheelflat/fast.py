@@ -1,0 +1,294 @@
+"""Fast solver: the reference algorithm compiled with numba, with the recursive track memory.
+
+Contract: ``solve_fast(...)`` takes the arguments of :func:`wheelflat.solver.solve_reference` and returns
+the same dict of series, plus ``"metrics"`` accumulated during the march. With ``keep_series=False`` only
+the metrics are kept (memory independent of the window). Each step does the same arithmetic as the
+reference solver (velocity Verlet, implicit contact, stick/slip events); only the rail history differs:
+the near weights are a direct sum and the tail is the recursion of :mod:`wheelflat.kernel` instead of the
+truncated direct convolution. Tests hold it to the reference.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from .contact import linear_stiffness, static_deflection
+from .kernel import TrackKernel, track_kernel
+from .params import Contact, Flat, SolverSettings, Track, Wagon
+from .solver import check_run, window_steps
+
+# columns of the series array
+T_Q, T_ZC, T_ZW, T_VC, T_VW, T_RAIL, T_R, T_FR, T_AC, T_AW, T_STUCK = range(11)
+
+
+@njit(cache=True, fastmath=False)
+def _contact(d: float, c0: float, Qo: float, hertz: bool, kH: float, CH: float) -> float:
+    """Same as :func:`wheelflat.contact.contact_force`."""
+    d = d + c0 * Qo
+    if d <= 0.0:
+        return 0.0
+    if not hertz:
+        return kH * d / (1.0 + kH * c0)
+    q = CH * d * math.sqrt(d)
+    for _ in range(50):
+        s = max(d - c0 * q, 0.0)
+        root = math.sqrt(s)
+        f = q - CH * s * root
+        fp = 1.0 + 1.5 * CH * c0 * root
+        step = f / fp
+        q -= step
+        if abs(step) <= 1e-13 * q:
+            break
+    return q
+
+
+@njit(cache=True, fastmath=False)
+def _march(
+    n: int,
+    dt: float,
+    speed: float,
+    radius: float,
+    depth: float,
+    half_length: float,
+    Qo: float,
+    hertz: bool,
+    kH: float,
+    CH: float,
+    delta_o: float,
+    near: np.ndarray,
+    poles: np.ndarray,
+    residues: np.ndarray,
+    mc: float,
+    mw: float,
+    k: float,
+    mu_kinetic: float,
+    mu_stick: float,
+    W: float,
+    series: np.ndarray,
+    keep: bool,
+    metrics: np.ndarray,
+) -> None:
+    M = mc + mw
+    n0 = near.size
+    nk = poles.size
+    # dQ of the last n0 steps, a ring buffer written twice so that the near sum reads it without wrapping
+    buf = np.zeros(2 * n0)
+    s_re = np.zeros(nk)
+    s_im = np.zeros(nk)
+    p_re = poles.real.copy()
+    p_im = poles.imag.copy()
+    a_re = residues.real.copy()
+    a_im = residues.imag.copy()
+    c0 = near[0]
+    xi_minus = 0.5 * (1.0 - half_length / (math.pi * radius))
+    xi_plus = 0.5 * (1.0 + half_length / (math.pi * radius))
+    zc = zw = vc = vw = ac = aw = fr = dQ = 0.0
+    stuck = True
+    direction = 0.0
+    q_max = Qo
+    q_min = Qo
+    dq_max = 0.0
+    loss = 0
+    acc_max = 0.0
+    slipped = False
+    transitions = 0
+    if keep:
+        series[0, T_Q] = Qo
+        series[0, T_STUCK] = 1.0
+    for i in range(1, n + 1):
+        # Eqs. (13)-(15)
+        xi = speed * (i * dt) / (2.0 * math.pi * radius)
+        frac = xi - math.floor(xi)
+        r = 0.0
+        if frac >= xi_minus and frac <= xi_plus:
+            r = 0.5 * depth * (1.0 - math.cos(2.0 * math.pi**2 * radius / half_length * (frac - xi_minus)))
+        # rail history: recursion of the tail, then the near weights
+        pos = i % n0
+        old = buf[pos]  # dQ[i - n0]; buf[pos + n0 - j] is dQ[i - j] for 1 <= j < n0
+        hist = 0.0
+        for kk in range(nk):
+            re = p_re[kk] * s_re[kk] - p_im[kk] * s_im[kk] + a_re[kk] * old
+            im = p_re[kk] * s_im[kk] + p_im[kk] * s_re[kk] + a_im[kk] * old
+            s_re[kk] = re
+            s_im[kk] = im
+            hist += re
+        for j in range(1, n0):
+            hist += near[j] * buf[pos + n0 - j]
+        # velocity Verlet: kick, drift (vehicle.WagonModel.step)
+        v_start = vc - vw
+        vc_h = vc + 0.5 * dt * ac
+        vw_h = vw + 0.5 * dt * aw
+        zc += dt * vc_h
+        zw += dt * vw_h
+        dQ = _contact(delta_o + zw - hist - r, c0, Qo, hertz, kH, CH) - Qo  # Eq. (18)
+        u = zc - zw
+        # forces (vehicle.WagonModel.forces)
+        broke = False
+        N = max(W + k * u, 0.0)
+        if stuck:
+            demand = k * u - mc * dQ / M
+            if abs(demand) <= mu_stick * N:
+                fr = demand
+                ac = aw = -dQ / M
+            else:
+                stuck = False
+                broke = True
+                direction = -1.0 if demand > 0 else 1.0
+        if not stuck:
+            fr = -mu_kinetic * N * direction
+            ac = (-k * u + fr) / mc
+            aw = (k * u - fr - dQ) / mw
+        vc = vc_h + 0.5 * dt * ac
+        vw = vw_h + 0.5 * dt * aw
+        v_end = vc - vw
+        if (not stuck) and (not broke) and v_end * direction <= 0.0:
+            theta = 1.0
+            if v_start != v_end:
+                theta = min(max(v_start / (v_start - v_end), 0.0), 1.0)
+            v = (mc * vc + mw * vw) / M
+            vc = vw = v
+            demand = k * u - mc * dQ / M
+            if abs(demand) <= mu_stick * N:
+                stuck = True
+                fr = demand
+                ac = aw = -dQ / M
+            else:
+                direction = -1.0 if demand > 0 else 1.0
+                fr = -mu_kinetic * N * direction
+                ac = (-k * u + fr) / mc
+                aw = (k * u - fr - dQ) / mw
+                v_rel = (ac - aw) * (1.0 - theta) * dt
+                vc = v + mw / M * v_rel
+                vw = v - mc / M * v_rel
+        buf[pos] = dQ
+        buf[pos + n0] = dQ
+        Q = Qo + dQ
+        if not (math.isfinite(zw) and math.isfinite(dQ)):
+            metrics[7] = i
+            return
+        q_max = max(q_max, Q)
+        q_min = min(q_min, Q)
+        dq_max = max(dq_max, dQ)
+        if Q == 0.0:
+            loss += 1
+        acc_max = max(acc_max, abs(ac))
+        if not stuck:
+            slipped = True
+        if broke:
+            transitions += 1
+        if keep:
+            series[i, T_Q] = Q
+            series[i, T_ZC] = zc
+            series[i, T_ZW] = zw
+            series[i, T_VC] = vc
+            series[i, T_VW] = vw
+            series[i, T_RAIL] = hist + c0 * dQ
+            series[i, T_R] = r
+            series[i, T_FR] = fr
+            series[i, T_AC] = ac
+            series[i, T_AW] = aw
+            series[i, T_STUCK] = 1.0 if stuck else 0.0
+    metrics[0] = q_max
+    metrics[1] = q_min
+    metrics[2] = dq_max
+    metrics[3] = loss
+    metrics[4] = acc_max
+    metrics[5] = 1.0 if slipped else 0.0
+    metrics[6] = transitions
+    metrics[7] = -1.0
+
+
+def solve_fast(
+    *,
+    wagon: Wagon,
+    track: Track,
+    contact: Contact,
+    flat: Flat,
+    speed: float,
+    settings: SolverSettings,
+    kernel: TrackKernel | None = None,
+    keep_series: bool = True,
+) -> dict[str, Any]:
+    """Simulate one run with the fast solver (see the module docstring for the contract).
+
+    Parameters
+    ----------
+    wagon, track, contact, flat : model parameters (SI)
+    speed : V [m/s]
+    settings : time step [s], window [rev], Green's function settings
+    kernel : a precomputed :class:`TrackKernel` for (track, speed, dt), else from the cache
+    keep_series : False keeps only the metrics (no arrays of the window's length)
+    """
+    check_run(wagon, track, contact, flat, speed, settings)
+    if kernel is None:
+        kernel = track_kernel(track, speed, settings)
+    n = window_steps(wagon, speed, settings)
+    Qo = wagon.static_load
+    kH = linear_stiffness(Qo, contact)
+    hertz = contact.law == "hertz"
+    delta_o = static_deflection(Qo, contact.hertz_constant) if hertz else Qo / kH
+    series = np.zeros((n + 1 if keep_series else 1, 11))
+    metrics = np.zeros(8)
+    _march(
+        n,
+        settings.dt,
+        float(speed),
+        wagon.wheel_radius,
+        flat.depth,
+        0.5 * flat.length,
+        Qo,
+        hertz,
+        kH,
+        contact.hertz_constant,
+        delta_o,
+        np.ascontiguousarray(kernel.near),
+        np.ascontiguousarray(kernel.poles),
+        np.ascontiguousarray(kernel.residues),
+        wagon.carbody_mass,
+        wagon.wheel_mass,
+        wagon.suspension_stiffness,
+        wagon.friction_kinetic,
+        max(wagon.friction_static, wagon.friction_kinetic),
+        wagon.carbody_mass * wagon.gravity,
+        series,
+        keep_series,
+        metrics,
+    )
+    if metrics[7] >= 0:
+        raise FloatingPointError(f"non-finite state at step {int(metrics[7])} (t = {metrics[7] * settings.dt:.6g} s)")
+    out: dict[str, Any] = {
+        "metrics": {
+            "contact_force_max_N": float(metrics[0]),
+            "contact_force_min_N": float(metrics[1]),
+            "dynamic_force_max_N": float(metrics[2]),
+            "contact_loss_time_s": float(metrics[3] * settings.dt),
+            "carbody_acceleration_max_m_s2": float(metrics[4]),
+            "suspension_slipped": bool(metrics[5]),
+            "stick_to_slip_transitions": int(metrics[6]),
+        }
+    }
+    if keep_series:
+        s = series
+        out.update(
+            {
+                "t": np.arange(n + 1) * settings.dt,
+                "Q": s[:, T_Q].copy(),
+                "dQ": s[:, T_Q] - Qo,
+                "zc": s[:, T_ZC].copy(),
+                "zw": s[:, T_ZW].copy(),
+                "vc": s[:, T_VC].copy(),
+                "vw": s[:, T_VW].copy(),
+                "rail": s[:, T_RAIL].copy(),
+                "r": s[:, T_R].copy(),
+                "friction": s[:, T_FR].copy(),
+                "elastic": wagon.suspension_stiffness * (s[:, T_ZC] - s[:, T_ZW]),
+                "ac": s[:, T_AC].copy(),
+                "aw": s[:, T_AW].copy(),
+                "stuck": s[:, T_STUCK] > 0.5,
+            }
+        )
+    return out

@@ -1,0 +1,239 @@
+"""Recursive track memory: the moving-frame Green's function as near weights plus damped exponentials.
+
+The convolution weights of :func:`wheelflat.track.green_function` are split at ``N0`` steps:
+
+* ``c_0 .. c_{N0-1}`` are kept exactly (they carry the ``sqrt(t)`` start of the response and the rail's
+  high-frequency compliance);
+* the tail ``c_j, j >= N0`` is a sum of K damped exponentials, ``c_j ~ Re sum_k a_k zeta_k^(j - N0)``,
+  found by the matrix-pencil method (Hua & Sarkar, IEEE Trans. ASSP 38 (1990) 814-824) on samples of the
+  tail taken every ``q`` steps.
+
+N0 and q follow the time step so that the near part spans at least ``NEAR_SPAN`` and the samples are
+``SAMPLE_INTERVAL`` apart, whatever dt.
+
+The rail displacement under the wheel is then ``sum_{j<N0} c_j dQ[n-j] + Re sum_k s_k[n]`` with the
+recursion ``s_k[n] = zeta_k s_k[n-1] + a_k dQ[n - N0]``: a fixed cost per step, whatever the history.
+The fit is checked on its samples and against the static receptance from residues (an independent
+method); it is cached in memory and on disk, keyed by everything that defines it.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import os
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.linalg import expm
+
+from .params import ParameterError, SolverSettings, Track
+from .track import _augmented_matrices, receptance, wavenumber_nodes
+
+#: bump when the algorithm changes, so that old disk-cache entries are not used
+KERNEL_VERSION = 2
+NEAR_STEPS = 32  # fewest exact near weights [-]
+NEAR_SPAN = 0.32e-3  # the exact near weights cover at least this [s]
+SAMPLE_INTERVAL = 0.1e-3  # spacing of the tail samples (Nyquist 5 kHz, far above the tail's content) [s]
+FIT_SPAN = 0.05  # the tail is fitted on [near, FIT_SPAN] [s]
+MAX_TERMS = 40
+FIT_TOLERANCE = 2e-3  # of the largest weight; the weights themselves are good to ~3e-4
+STATIC_TOLERANCE = 1e-4  # relative, against the residue receptance
+
+
+@dataclass(frozen=True)
+class TrackKernel:
+    """Track memory at the moving contact point for the recursive convolution.
+
+    Attributes
+    ----------
+    speed : V [m/s]
+    dt : time step [s]
+    near : exact weights c_0 .. c_{N0-1} [m/N]
+    poles : zeta_k, per-step decay factors of the tail, |zeta_k| < 1 [-]
+    residues : a_k [m/N]
+    fit_error : largest misfit on the fitted tail samples, relative to the largest weight [-]
+    static_error : relative error of the total compliance against the residue receptance [-]
+    """
+
+    speed: float
+    dt: float
+    near: NDArray[np.float64]
+    poles: NDArray[np.complex128]
+    residues: NDArray[np.complex128]
+    fit_error: float
+    static_error: float
+
+    def weights(self, n: int) -> NDArray[np.float64]:
+        """The convolution weights c_0 .. c_{n-1} this kernel stands for [m/N]."""
+        n0 = self.near.size
+        out = np.zeros(n)
+        out[: min(n, n0)] = self.near[:n]
+        if n > n0:
+            j = np.arange(n - n0)
+            out[n0:] = (self.residues[None, :] * self.poles[None, :] ** j[:, None]).sum(axis=1).real
+        return out
+
+    @property
+    def static_compliance(self) -> float:
+        """Sum of all weights: the steady displacement under a unit load [m/N]."""
+        return float(self.near.sum() + (self.residues / (1.0 - self.poles)).sum().real)
+
+
+def ramp_at(
+    track: Track, speed: float, dt: float, index: NDArray[np.int64], n_nodes: int, k_max: float
+) -> NDArray[np.float64]:
+    """Ramp response R(j dt) at the sorted step indices ``index`` [m s/N] (no quasi-static part).
+
+    The same modal integral as :func:`wheelflat.track.response_histories`, advanced from index to index
+    by powers of the exact one-step propagator.
+    """
+    k, wk = wavenumber_nodes(track, n_nodes, k_max)
+    phi = expm(_augmented_matrices(track, speed, k) * dt)
+    y = np.zeros((k.size, 6, 1), dtype=complex)
+    y[:, 2, 0] = 1.0 / track.rail_mass
+    jumps: dict[int, NDArray[np.complex128]] = {}
+    out = np.empty(index.size)
+    last = 0
+    for i, j in enumerate(index):
+        d = int(j) - last
+        if d:
+            if d not in jumps:
+                jumps[d] = np.linalg.matrix_power(phi, d)
+            y = jumps[d] @ y
+            last = int(j)
+        out[i] = wk @ y[:, 5, 0].real / np.pi
+    return out
+
+
+def _pencil(samples: NDArray[np.float64], terms: int) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """Matrix-pencil fit ``samples[m] ~ sum_k a_k z_k^m``; returns (z, a)."""
+    n = samples.size
+    L = n // 2
+    H = np.lib.stride_tricks.sliding_window_view(samples, L + 1)
+    _, _, vh = np.linalg.svd(H, full_matrices=False)
+    V = vh[:terms].conj().T
+    z = np.linalg.eigvals(np.linalg.pinv(V[:-1]) @ V[1:])
+    A = np.vander(z, n, increasing=True).T
+    a = np.linalg.lstsq(A, samples.astype(complex), rcond=None)[0]
+    return z, a
+
+
+def fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
+    """Compute the recursive track kernel for (track, speed, dt); see the module docstring.
+
+    Raises :class:`ParameterError` if no fit within ``FIT_TOLERANCE`` and ``STATIC_TOLERANCE`` is found.
+    """
+    dt, n_nodes, k_max = settings.dt, settings.wavenumbers, settings.max_wavenumber
+    n0 = max(NEAR_STEPS, int(round(NEAR_SPAN / dt)))
+    q = max(1, int(round(SAMPLE_INTERVAL / dt)))
+    n_fit = max(int(round(FIT_SPAN / dt)), n0 + 40 * q)
+    centres = np.arange(n0, n_fit, q)
+    idx = np.unique(np.concatenate([np.arange(0, n0 + 1), centres - 1, centres, centres + 1]))
+    R = dict(zip(idx.tolist(), ramp_at(track, speed, dt, idx, n_nodes, k_max), strict=True))
+    R[-1] = 0.0
+
+    def weight(j: int) -> float:
+        return (R[j + 1] - 2.0 * R[j] + R[j - 1]) / dt
+
+    q_static = 1.0 / (3 * np.pi * track.bending_stiffness * k_max**3)
+    near = np.array([weight(j) for j in range(n0)])
+    near[0] += q_static
+    tail = np.array([weight(int(j)) for j in centres])
+    scale = float(np.max(np.abs(near)))
+    alpha0 = float(receptance(track, speed, 0.0).real)
+    best: TrackKernel | None = None
+    for terms in range(6, MAX_TERMS + 1, 2):
+        z, a = _pencil(tail, terms)
+        if np.any(np.abs(z) >= 1.0):
+            continue
+        fit = (a[None, :] * z[None, :] ** np.arange(tail.size)[:, None]).sum(axis=1).real
+        zeta = z ** (1.0 / q)  # principal root: the tail has no content above the decimated Nyquist
+        kern = TrackKernel(
+            speed=float(speed),
+            dt=float(dt),
+            near=near,
+            poles=zeta,
+            residues=a,
+            fit_error=float(np.max(np.abs(fit - tail)) / scale),
+            static_error=0.0,
+        )
+        kern = replace(kern, static_error=abs(kern.static_compliance / alpha0 - 1.0))
+        if best is None or kern.fit_error + kern.static_error < best.fit_error + best.static_error:
+            best = kern
+        if kern.fit_error < FIT_TOLERANCE and kern.static_error < STATIC_TOLERANCE:
+            return kern
+    raise ParameterError(
+        f"track kernel for speed = {speed * 3.6:g} km/h, dt = {dt:g} s could not be fitted "
+        f"(best misfit {best.fit_error if best else float('nan'):.2g}); use solver='reference'"
+    )
+
+
+def cache_dir() -> Path:
+    """Folder of the on-disk kernel cache: $WHEELFLAT_CACHE_DIR, else ~/.cache/wheelflat."""
+    env = os.environ.get("WHEELFLAT_CACHE_DIR")
+    return Path(env) if env else Path.home() / ".cache" / "wheelflat"
+
+
+def _key(track: Track, speed: float, settings: SolverSettings) -> str:
+    doc = {
+        "version": KERNEL_VERSION,
+        "track": track.to_dict() | {"name": "", "source": ""},
+        "speed": float(speed).hex(),
+        "dt": float(settings.dt).hex(),
+        "wavenumbers": settings.wavenumbers,
+        "max_wavenumber": float(settings.max_wavenumber).hex(),
+        "near": [NEAR_STEPS, NEAR_SPAN],
+        "q": SAMPLE_INTERVAL,
+        "span": FIT_SPAN,
+    }
+    return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:32]
+
+
+def track_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
+    """:func:`fit_kernel`, cached in memory and in :func:`cache_dir` (WHEELFLAT_CACHE_DIR=off: memory only).
+
+    Only the settings that define the kernel (dt, wavenumbers, max_wavenumber) are part of the key.
+    """
+    key = SolverSettings(dt=settings.dt, wavenumbers=settings.wavenumbers, max_wavenumber=settings.max_wavenumber)
+    return _cached_kernel(track, float(speed), key)
+
+
+@functools.lru_cache(maxsize=256)
+def _cached_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
+    use_disk = os.environ.get("WHEELFLAT_CACHE_DIR", "").lower() != "off"
+    path = cache_dir() / f"kernel-{_key(track, speed, settings)}.npz"
+    if use_disk and path.exists():
+        try:
+            with np.load(path, allow_pickle=False) as f:
+                return TrackKernel(
+                    speed=speed,
+                    dt=float(settings.dt),
+                    near=f["near"],
+                    poles=f["poles"],
+                    residues=f["residues"],
+                    fit_error=float(f["fit_error"]),
+                    static_error=float(f["static_error"]),
+                )
+        except (OSError, KeyError, ValueError):
+            pass  # unreadable entry: compute it again
+    kern = fit_kernel(track, speed, settings)
+    if use_disk:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.npz")
+            np.savez(
+                tmp,
+                near=kern.near,
+                poles=kern.poles,
+                residues=kern.residues,
+                fit_error=kern.fit_error,
+                static_error=kern.static_error,
+            )
+            os.replace(tmp, path)
+        except OSError:
+            pass  # a read-only cache is not an error
+    return kern

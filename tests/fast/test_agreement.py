@@ -1,0 +1,108 @@
+"""The fast solver held to the reference solver at the same time step (issue targets), and its kernel."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import wheelflat
+from wheelflat import kernel as K
+from wheelflat import track as T
+from wheelflat.params import Contact, Flat, SolverSettings
+
+SPEEDS = np.arange(10.0, 121.0, 10.0)
+
+
+@pytest.mark.parametrize("speed_kmh", [10.0, 60.0, 120.0])
+def test_kernel_against_independent_track_results(track, speed_kmh):
+    V = speed_kmh / 3.6
+    s = SolverSettings()
+    kern = K.fit_kernel(track, V, s)
+    # the whole compliance against the residue receptance (frequency domain, independent of the fit)
+    assert kern.static_compliance == pytest.approx(T.receptance(track, V, 0.0).real, rel=1e-4)
+    assert np.all(np.abs(kern.poles) < 1.0)  # a stable recursion
+    # its weights against the reference solver's direct weights: the near ones to rounding (same
+    # integrals, propagated in another order), the tail to
+    # 2e-3 of the largest weight (the direct weights carry ~3e-4 of quadrature noise themselves)
+    G = T.green_function(track, V, s.dt)
+    w = kern.weights(G.weights.size)
+    assert np.allclose(w[: kern.near.size], G.weights[: kern.near.size], rtol=1e-9, atol=0)
+    assert np.max(np.abs(w - G.weights)) < 2e-3 * np.max(np.abs(G.weights))
+
+
+def _agree(ref, fast, dt):
+    a, b = ref.metrics, fast.metrics
+    # issue targets: peak and minimum force within 0.2 %, same slip decision, contact loss within 2 steps
+    assert b["contact_force_max_N"] == pytest.approx(a["contact_force_max_N"], rel=2e-3)
+    assert abs(b["contact_force_min_N"] - a["contact_force_min_N"]) <= 2e-3 * a["contact_force_min_N"] + 1e-9
+    assert b["suspension_slipped"] == a["suspension_slipped"]
+    assert b["stick_to_slip_transitions"] == a["stick_to_slip_transitions"]
+    assert abs(b["contact_loss_time_s"] - a["contact_loss_time_s"]) <= 2 * dt + 1e-12
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", ["linear", "hertz"])
+def test_speed_sweep_agrees_with_reference(track, law):
+    # 10-120 km/h, loaded and empty, first impact (0.6 revolution); one Green's function per speed
+    s = SolverSettings(revolutions=0.6)
+    for v in SPEEDS:
+        from wheelflat.solver import track_green_function
+
+        G = track_green_function(track, v / 3.6, s)
+        for wagon in ("esx-loaded", "esx-empty"):
+            kw = dict(wagon=wagon, speed=v / 3.6, contact=Contact(law=law), settings=s)
+            ref = wheelflat.simulate(solver="reference", green=G, **kw)
+            fast = wheelflat.simulate(solver="fast", **kw)
+            _agree(ref, fast, s.dt)
+
+
+@pytest.mark.parametrize(
+    "wagon, speed_kmh, depth_mm, law",
+    [
+        ("esx-loaded", 40.0, 0.2, "linear"),
+        ("esx-loaded", 120.0, 0.2, "linear"),
+        ("esx-loaded", 120.0, 0.4, "linear"),
+        ("esx-loaded", 120.0, 0.6, "linear"),
+        ("esx-loaded", 120.0, 0.6, "hertz"),
+        ("esx-empty", 120.0, 0.2, "hertz"),
+    ],
+)
+def test_paper_cases_agree_with_reference(wagon, speed_kmh, depth_mm, law):
+    kw = dict(wagon=wagon, speed=speed_kmh / 3.6, flat=Flat(depth=depth_mm * 1e-3), contact=law)
+    ref = wheelflat.simulate(solver="reference", **kw)
+    fast = wheelflat.simulate(solver="fast", **kw)
+    _agree(ref, fast, ref.settings.dt)
+    # and the whole force history, not only its extremes: within 1e-3 of the peak
+    assert np.max(np.abs(fast.series["Q"] - ref.series["Q"])) < 1e-3 * ref.metrics["contact_force_max_N"]
+
+
+def test_metrics_only_equals_metrics_of_the_series():
+    kw = dict(wagon="esx-empty", flat=Flat(depth=0.4e-3), contact="hertz", revolutions=1.0)
+    full = wheelflat.simulate(**kw)
+    lean = wheelflat.simulate(metrics_only=True, **kw)
+    assert lean.series == {}
+    assert lean.metrics == full.metrics
+    with pytest.raises(ValueError, match="metrics-only"):
+        lean.to_dataset()
+
+
+def test_kernel_disk_cache_round_trip(track, tmp_path, monkeypatch):
+    monkeypatch.setenv("WHEELFLAT_CACHE_DIR", str(tmp_path))
+    s = SolverSettings()
+    K._cached_kernel.cache_clear()
+    a = K.track_kernel(track, 25.0, s)
+    files = list(tmp_path.glob("kernel-*.npz"))
+    assert len(files) == 1
+    K._cached_kernel.cache_clear()
+    b = K.track_kernel(track, 25.0, s)  # from disk
+    assert np.array_equal(a.poles, b.poles) and np.array_equal(a.near, b.near)
+    # a different window shares the kernel; a different speed or track does not
+    assert K.track_kernel(track, 25.0, s.replace(revolutions=5.0)) is b
+    K.track_kernel(track.replace(pad_stiffness=2e8), 25.0, s)
+    assert len(list(tmp_path.glob("kernel-*.npz"))) == 2
+    # a damaged entry is recomputed, not trusted
+    files[0].write_bytes(b"not a kernel")
+    K._cached_kernel.cache_clear()
+    c = K.track_kernel(track, 25.0, s)
+    assert np.array_equal(c.poles, a.poles)
+    K._cached_kernel.cache_clear()

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import expm
+from threadpoolctl import threadpool_limits
 
 from .params import ParameterError, SolverSettings, Track
 from .track import _augmented_matrices, receptance, wavenumber_nodes
@@ -40,6 +41,7 @@ NEAR_SPAN = 0.32e-3  # the exact near weights cover at least this [s]
 SAMPLE_INTERVAL = 0.1e-3  # spacing of the tail samples (Nyquist 5 kHz, far above the tail's content) [s]
 FIT_SPAN = 0.05  # the tail is fitted on [near, FIT_SPAN] [s]
 MAX_TERMS = 40
+PENCIL_WIDTH = 100  # pencil parameter L (Hua & Sarkar: between the number of terms and N - terms)
 FIT_TOLERANCE = 2e-3  # of the largest weight; the weights themselves are good to ~3e-4
 STATIC_TOLERANCE = 1e-4  # relative, against the residue receptance
 
@@ -83,71 +85,96 @@ class TrackKernel:
         return float(self.near.sum() + (self.residues / (1.0 - self.poles)).sum().real)
 
 
-def ramp_at(
-    track: Track, speed: float, dt: float, index: NDArray[np.int64], n_nodes: int, k_max: float
-) -> NDArray[np.float64]:
-    """Ramp response R(j dt) at the sorted step indices ``index`` [m s/N] (no quasi-static part).
+def ramp_samples(
+    track: Track, speed: float, dt: float, n_near: int, centres: NDArray[np.int64], n_nodes: int, k_max: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Ramp response R(j dt) [m s/N] for j = 0 .. n_near, and at j - 1, j, j + 1 for each of ``centres``.
 
-    The same modal integral as :func:`wheelflat.track.response_histories`, advanced from index to index
-    by powers of the exact one-step propagator.
+    The same modal integral as :func:`wheelflat.track.response_histories` (no quasi-static part), advanced
+    by the exact propagator: one step at a time over the near part, then by ``phi^q`` from centre to
+    centre (``centres`` equally spaced by q, the first after ``n_near``), reading three neighbouring
+    values at each with the rows of ``I, phi, phi^2``.
+
+    Returns
+    -------
+    near : R(0 .. n_near), shape (n_near + 1,)
+    triples : shape (len(centres), 3)
     """
     k, wk = wavenumber_nodes(track, n_nodes, k_max)
     phi = expm(_augmented_matrices(track, speed, k) * dt)
     y = np.zeros((k.size, 6, 1), dtype=complex)
     y[:, 2, 0] = 1.0 / track.rail_mass
-    jumps: dict[int, NDArray[np.complex128]] = {}
-    out = np.empty(index.size)
-    last = 0
-    for i, j in enumerate(index):
-        d = int(j) - last
-        if d:
-            if d not in jumps:
-                jumps[d] = np.linalg.matrix_power(phi, d)
-            y = jumps[d] @ y
-            last = int(j)
-        out[i] = wk @ y[:, 5, 0].real / np.pi
-    return out
+    first = int(centres[0]) - 1  # the propagation to the centres starts from here
+    near = np.empty(n_near + 1)
+    near[0] = 0.0
+    start = y
+    for j in range(1, n_near + 1):
+        y = phi @ y
+        near[j] = wk @ y[:, 5, 0].real / np.pi
+        if j == first:
+            start = y
+    if first > n_near:
+        start = np.linalg.matrix_power(phi, first - n_near) @ y
+    q = int(centres[1] - centres[0]) if centres.size > 1 else 1
+    # states at every centre - 1 by doubling: Y holds phi^(q m) start for m < 2^i
+    Y, jump = start, np.linalg.matrix_power(phi, q)
+    while Y.shape[2] < centres.size:
+        Y = np.concatenate([Y, jump @ Y], axis=2)
+        jump = jump @ jump
+    Y = Y[:, :, : centres.size]
+    e5 = np.zeros((k.size, 1, 6), dtype=complex)
+    e5[:, 0, 5] = 1.0
+    rows = np.concatenate([e5, phi[:, 5:6, :], phi[:, 5:6, :] @ phi], axis=1)  # rows 5 of I, phi, phi^2
+    triples = np.einsum("k,kcm->mc", wk, (rows @ Y).real) / np.pi
+    return near, triples
 
 
-def _pencil(samples: NDArray[np.float64], terms: int) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
-    """Matrix-pencil fit ``samples[m] ~ sum_k a_k z_k^m``; returns (z, a)."""
-    n = samples.size
-    L = n // 2
+def _pencil_basis(samples: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """Right singular vectors of the Hankel matrix of ``samples`` (matrix pencil, step 1)."""
+    L = min(samples.size // 2, PENCIL_WIDTH)
     H = np.lib.stride_tricks.sliding_window_view(samples, L + 1)
-    _, _, vh = np.linalg.svd(H, full_matrices=False)
-    V = vh[:terms].conj().T
-    z = np.linalg.eigvals(np.linalg.pinv(V[:-1]) @ V[1:])
-    A = np.vander(z, n, increasing=True).T
+    return np.asarray(np.linalg.svd(H, full_matrices=False)[2].conj().T)
+
+
+def _pencil(
+    samples: NDArray[np.float64], basis: NDArray[np.complex128], terms: int
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """Matrix-pencil fit ``samples[m] ~ sum_k a_k z_k^m`` with ``terms`` terms; returns (z, a)."""
+    V = basis[:, :terms]
+    z = np.linalg.eigvals(np.linalg.lstsq(V[:-1], V[1:], rcond=None)[0])
+    A = np.vander(z, samples.size, increasing=True).T
     a = np.linalg.lstsq(A, samples.astype(complex), rcond=None)[0]
-    return z, a
+    return z.astype(np.complex128), a.astype(np.complex128)
 
 
 def fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
     """Compute the recursive track kernel for (track, speed, dt); see the module docstring.
 
     Raises :class:`ParameterError` if no fit within ``FIT_TOLERANCE`` and ``STATIC_TOLERANCE`` is found.
+    BLAS runs single-threaded here: the matrices are small, and threads only add overhead (2.5x slower
+    with two threads on a 2-core machine).
     """
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _fit_kernel(track, speed, settings)
+
+
+def _fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
     dt, n_nodes, k_max = settings.dt, settings.wavenumbers, settings.max_wavenumber
     n0 = max(NEAR_STEPS, int(round(NEAR_SPAN / dt)))
     q = max(1, int(round(SAMPLE_INTERVAL / dt)))
     n_fit = max(int(round(FIT_SPAN / dt)), n0 + 40 * q)
     centres = np.arange(n0, n_fit, q)
-    idx = np.unique(np.concatenate([np.arange(0, n0 + 1), centres - 1, centres, centres + 1]))
-    R = dict(zip(idx.tolist(), ramp_at(track, speed, dt, idx, n_nodes, k_max), strict=True))
-    R[-1] = 0.0
-
-    def weight(j: int) -> float:
-        return (R[j + 1] - 2.0 * R[j] + R[j - 1]) / dt
-
-    q_static = 1.0 / (3 * np.pi * track.bending_stiffness * k_max**3)
-    near = np.array([weight(j) for j in range(n0)])
-    near[0] += q_static
-    tail = np.array([weight(int(j)) for j in centres])
+    R_near, R_tail = ramp_samples(track, speed, dt, n0, centres, n_nodes, k_max)
+    R_near = np.concatenate([[0.0], R_near])  # R(-dt) = 0, R(0), ..., R(n0 dt)
+    near = (R_near[2:] - 2.0 * R_near[1:-1] + R_near[:-2]) / dt  # c_0 .. c_{n0-1}
+    near[0] += 1.0 / (3 * np.pi * track.bending_stiffness * k_max**3)  # quasi-static part, as in track.py
+    tail = (R_tail[:, 2] - 2.0 * R_tail[:, 1] + R_tail[:, 0]) / dt
     scale = float(np.max(np.abs(near)))
     alpha0 = float(receptance(track, speed, 0.0).real)
     best: TrackKernel | None = None
+    basis = _pencil_basis(tail)
     for terms in range(6, MAX_TERMS + 1, 2):
-        z, a = _pencil(tail, terms)
+        z, a = _pencil(tail, basis, terms)
         if np.any(np.abs(z) >= 1.0):
             continue
         fit = (a[None, :] * z[None, :] ** np.arange(tail.size)[:, None]).sum(axis=1).real

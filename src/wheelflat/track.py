@@ -39,6 +39,7 @@ import numpy.polynomial.polynomial as npoly
 from numpy.typing import NDArray
 from scipy.linalg import expm
 from scipy.optimize import minimize_scalar
+from threadpoolctl import threadpool_limits
 
 from .params import Track
 
@@ -278,7 +279,8 @@ def green_function(
     k_max : end of the wavenumber quadrature [rad/m]
     """
     n = int(round(memory / dt))
-    g, S, R = response_histories(track, speed, dt, n + 1, n_nodes, k_max)
+    with threadpool_limits(limits=1, user_api="blas"):  # small matrices: threads only add overhead
+        g, S, R = response_histories(track, speed, dt, n + 1, n_nodes, k_max)
     Rm = np.concatenate([[0.0], R])  # R at -dt, 0, dt, ...
     weights = (Rm[2:] - 2 * Rm[1:-1] + Rm[:-2]) / dt
     q = 1.0 / (3 * np.pi * track.bending_stiffness * k_max**3)

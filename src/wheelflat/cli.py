@@ -108,6 +108,84 @@ def reproduce(
         print(f"wrote {p}")
 
 
+@app.command()
+def sweep(
+    out: Annotated[Path, typer.Option(help="Study file: .nc (netCDF) or .zarr.")],
+    wagon: Annotated[str | None, typer.Option(help="Wagon presets, comma-separated.")] = None,
+    speed: Annotated[str | None, typer.Option(help="Speeds [km/h]: list a,b,c or range start:stop:step.")] = None,
+    flat_depth: Annotated[str | None, typer.Option(help="Flat depths [mm], list or range.")] = None,
+    flat_length: Annotated[str | None, typer.Option(help="Flat lengths [mm], list or range.")] = None,
+    contact: Annotated[str | None, typer.Option(help="Contact laws: linear,hertz.")] = None,
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", help="Any scalar parameter, SI: wagon.k=2.0e6,2.57e6 (repeatable).")
+    ] = None,
+    spec: Annotated[Path | None, typer.Option(help="TOML sweep file ([sweep], [sweep.set], [solver]).")] = None,
+    track: Annotated[str | None, typer.Option(help="Track preset.")] = None,
+    revolutions: Annotated[float | None, typer.Option(help="Window [wheel revolutions] of every case.")] = None,
+    dt: Annotated[float | None, typer.Option(help="Time step [s].")] = None,
+    workers: Annotated[int | None, typer.Option(help="Local worker processes (default: CPU count).")] = None,
+    scheduler: Annotated[
+        str | None, typer.Option(help="Existing Dask scheduler tcp://HOST:PORT (or $DASK_SCHEDULER_ADDRESS).")
+    ] = None,
+    batch_size: Annotated[int | None, typer.Option(help="Cases per task (default: automatic).")] = None,
+    csv: Annotated[bool, typer.Option("--csv", help="Also write the study as CSV.")] = False,
+    force: Annotated[bool, typer.Option("--force", help="Replace an existing study file.")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object (counts, files) on stdout.")] = False,
+) -> None:
+    """Run a parameter study on Dask; resumable: rerun the same command to finish an interrupted one."""
+    from .sweep import run_sweep
+    from .sweepspec import build_spec
+
+    settings: dict[str, Any] = {}
+    if revolutions is not None:
+        settings["revolutions"] = revolutions
+    if dt is not None:
+        settings["dt"] = dt
+    options = {"wagon": wagon, "speed": speed, "flat_depth": flat_depth, "flat_length": flat_length, "contact": contact}
+    study = build_spec(spec_file=spec, options=options, sets=set_, track=track, settings=settings)
+    try:
+        report = run_sweep(
+            study, out, workers=workers, scheduler=scheduler, batch_size=batch_size, csv=csv, force=force
+        )
+    except KeyboardInterrupt:
+        from .sweep import CaseStore
+
+        n = len(CaseStore(out).load())
+        print(
+            f"interrupted: {n} finished cases are kept in {CaseStore(out).path}; run the same command again to "
+            "compute the rest",
+            file=sys.stderr,
+        )
+        raise typer.Exit(130) from None
+    if as_json:
+        print(json.dumps(report.to_dict()))
+    else:
+        print(f"{report.total} cases: {report.computed} computed, {report.reused} already done, {report.seconds:.1f} s")
+        for f in report.files:
+            print(f"  wrote {f}")
+
+
+@app.command()
+def plot(
+    study: Annotated[Path, typer.Argument(help="A study written by `wheelflat sweep` (.nc or .zarr).")],
+    out: Annotated[Path | None, typer.Option(help="Folder for the PNG files (default: beside the study).")] = None,
+    metric: Annotated[
+        list[str] | None, typer.Option(help="Metrics to draw (default: dynamic force, acceleration, loss).")
+    ] = None,
+) -> None:
+    """Draw a study: each metric against speed, one curve per other swept value; heat maps for two axes."""
+    from .plots import plot_study
+    from .sweep import open_study
+
+    ds = open_study(study)
+    try:
+        paths = plot_study(ds, out or study.parent, stem=study.stem, metrics=metric)
+    finally:
+        ds.close()
+    for p in paths:
+        print(f"wrote {p}")
+
+
 @app.command(name="presets")
 def list_presets() -> None:
     """List wagon and track presets with their values and sources."""
@@ -130,7 +208,9 @@ def main(argv: list[str] | None = None) -> int:
     debug = "--debug" in args
     warnings.showwarning = _warning_line
     try:
-        app(args=args, prog_name="wheelflat", standalone_mode=False)
+        rv = app(args=args, prog_name="wheelflat", standalone_mode=False)
+        if isinstance(rv, int) and rv:  # typer.Exit(code) comes back as the return value here
+            return rv
     except typer.Exit as e:
         return int(e.exit_code or 0)
     except typer.Abort:

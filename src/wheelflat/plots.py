@@ -124,3 +124,70 @@ def figure_speed(
     fig.suptitle(title)
     fig.tight_layout()
     return fig
+
+
+DEFAULT_STUDY_METRICS = ("dynamic_force_max", "carbody_acceleration_max", "contact_loss_time")
+
+
+def plot_study(ds: Any, out_dir: Any, stem: str = "study", metrics: Any = None) -> list[Any]:
+    """Figures of a parameter study (:func:`wheelflat.sweep.run_sweep`); returns the PNG paths.
+
+    For each metric: the metric against speed, one curve per combination of the other swept axes (the
+    paper's Fig. 8 style); and, when exactly two axes are swept, a heat map over them.
+    """
+    from pathlib import Path
+
+    plt = _pyplot()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    names = list(metrics) if metrics else [m for m in DEFAULT_STUDY_METRICS if m in ds]
+    unknown = [m for m in names if m not in ds.data_vars]
+    if unknown:
+        from .params import ParameterError
+
+        raise ParameterError(f"unknown metric(s) {unknown}; the study has {sorted(ds.data_vars)}")
+    swept = [d for d in ds.dims if ds.sizes[d] > 1]
+    paths = []
+    for name in names:
+        var = ds[name]
+        scale, unit = (1e-3, "kN") if var.attrs.get("units") == "N" else (1.0, var.attrs.get("units", ""))
+        if "speed" in swept:
+            fig, ax = plt.subplots(figsize=(8, 5))
+            others = [d for d in swept if d != "speed"]
+            flat = var.squeeze(drop=False)
+            if others:
+                stacked = flat.stack(curve=others).transpose("speed", "curve")
+                curves = stacked.sizes["curve"]
+                for j in range(min(curves, 40)):
+                    sel = stacked.isel(curve=j)
+                    label = ", ".join(f"{d} = {sel[d].values} {ds[d].attrs.get('units', '')}".strip() for d in others)
+                    ax.plot(ds["speed"], sel.values.ravel() * scale, "-o", ms=3, label=label)
+                if curves <= 12:
+                    ax.legend(fontsize=7)
+            else:
+                ax.plot(ds["speed"], flat.values.ravel() * scale, "-o")
+            ax.set_xlabel("speed [km/h]")
+            ax.set_ylabel(f"{var.attrs.get('long_name', name)} [{unit}]")
+            ax.grid(alpha=0.3)
+            path = out / f"{stem}_{name}_vs_speed.png"
+            save_figure(fig, path)
+            paths.append(path)
+        if len(swept) == 2:
+            y, x = swept
+            fig, ax = plt.subplots(figsize=(7, 5))
+            grid = var.squeeze().transpose(y, x)
+            mesh = ax.pcolormesh(ds[x].values, np.arange(ds.sizes[y]) if ds[y].dtype.kind in "OUS" else ds[y].values,
+                                 grid.values * scale, shading="nearest")  # fmt: skip
+            if ds[y].dtype.kind in "OUS":
+                ax.set_yticks(np.arange(ds.sizes[y]), [str(v) for v in ds[y].values])
+            fig.colorbar(mesh, ax=ax, label=f"{var.attrs.get('long_name', name)} [{unit}]")
+            ax.set_xlabel(f"{x} [{ds[x].attrs.get('units', '')}]")
+            ax.set_ylabel(f"{y} [{ds[y].attrs.get('units', '')}]")
+            path = out / f"{stem}_{name}_map.png"
+            save_figure(fig, path)
+            paths.append(path)
+    if not paths:
+        from .params import ParameterError
+
+        raise ParameterError("the study sweeps no axis with more than one value: nothing to plot")
+    return paths

@@ -32,6 +32,7 @@ Vehicle System Dynamics 22 (1993) 209-262 (moving-frame receptance of a continuo
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -120,6 +121,7 @@ def dispersion_branches(track: Track, k: FloatArray) -> tuple[FloatArray, FloatA
     return np.sqrt((b - disc) / (2 * m * ms)), np.sqrt((b + disc) / (2 * m * ms))
 
 
+@functools.lru_cache(maxsize=64)
 def critical_speed(track: Track) -> float:
     """Critical speed of a constant moving load on the undamped track [m/s].
 

@@ -1,0 +1,350 @@
+"""Parameter studies on Dask: resumable, loss-free, one labelled dataset out.
+
+Contract
+--------
+``run_sweep(spec, out, ...)`` runs every case of ``spec`` (:class:`wheelflat.sweepspec.SweepSpec`) with the
+fast solver (metrics only) on a Dask cluster: a LocalCluster of ``workers`` processes, or the cluster at
+``scheduler`` (``tcp://HOST:PORT``; also ``$DASK_SCHEDULER_ADDRESS``). The track kernel is one task per
+distinct (track, speed), shared by the batches of cases that need it. Each finished case is appended, as
+one JSON line, to ``<out>.cases.jsonl`` as soon as its batch returns; a rerun of the same study reads that
+file and computes only the cases it lacks (a case is known by a hash of everything that defines it, so
+changing any parameter computes it anew). At the end the cases are assembled into one xarray Dataset, one
+dimension per axis, written to ``out`` (``.nc`` netCDF or ``.zarr``) with its provenance.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import math
+import os
+import shutil
+import sys
+import time
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import __version__, presets
+from .contact import linear_stiffness
+from .fast import solve_fast
+from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
+from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
+from .results import METRICS, _write_atomic
+from .sweepspec import BASIC_AXES, SweepSpec, canonical_parameter
+
+#: metric key -> dataset variable name (CF style: the unit goes in the attributes)
+VARIABLE_NAMES = {key: key.rsplit("_", 1)[0] if key.endswith("_N") else key for key in METRICS}
+VARIABLE_NAMES |= {
+    "contact_stiffness_N_m": "contact_stiffness",
+    "contact_loss_time_s": "contact_loss_time",
+    "carbody_acceleration_max_m_s2": "carbody_acceleration_max",
+    "speed_km_h": "speed_check",
+}
+UNITS = {"N": "N", "N/m": "N m-1", "s": "s", "m/s^2": "m s-2", "km/h": "km h-1", "-": "1"}
+
+
+def dimension_name(axis: str) -> str:
+    """Axis name -> dataset dimension name: ``wagon.suspension_stiffness`` -> ``wagon_suspension_stiffness``."""
+    return axis.replace(".", "_")
+
+
+def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track, Contact, Flat, float]:
+    """The model parameters (SI) of one case: presets, then the case's ``--set`` values."""
+    groups: dict[str, Any] = {
+        "wagon": presets.wagon(case["wagon"]),
+        "track": presets.track(spec.track),
+        "contact": Contact(law=case["contact"]),
+    }
+    changes: dict[str, dict[str, float]] = defaultdict(dict)
+    for name, value in case.items():
+        if name not in BASIC_AXES:
+            group, fld = canonical_parameter(name).split(".")
+            changes[group][fld] = value
+    for group, ch in changes.items():
+        groups[group] = groups[group].replace(**ch)
+    flat = Flat(depth=case["flat_depth"] * 1e-3, length=case["flat_length"] * 1e-3)
+    return groups["wagon"], groups["track"], groups["contact"], flat, case["speed"] / 3.6
+
+
+def case_key(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: float, s: SolverSettings) -> str:
+    """Hash of everything that defines a case's result."""
+    doc = {
+        "v": [__version__, KERNEL_VERSION],
+        "wagon": wagon.to_dict() | {"source": ""},
+        "track": track.to_dict() | {"source": "", "name": ""},
+        "contact": contact.to_dict(),
+        "flat": flat.to_dict(),
+        "speed": float(speed).hex(),
+        "settings": s.to_dict(),
+    }
+    return hashlib.sha256(json.dumps(doc, sort_keys=True, default=str).encode()).hexdigest()[:32]
+
+
+def kernel_task(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
+    """Dask task: the track kernel of one (track, speed)."""
+    return track_kernel(track, speed, settings)
+
+
+def batch_task(items: list[tuple[str, Wagon, Track, Contact, Flat, float]], settings: SolverSettings,
+               kernel: TrackKernel) -> list[tuple[str, dict[str, Any]]]:  # fmt: skip
+    """Dask task: run a batch of cases sharing one kernel; returns (case key, metrics) pairs."""
+    import warnings
+
+    out = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the mu_s < mu_c note is given once, by the client
+        for key, wagon, track, contact, flat, speed in items:
+            m = solve_fast(
+                wagon=wagon, track=track, contact=contact, flat=flat, speed=speed, settings=settings,
+                kernel=kernel, keep_series=False,
+            )["metrics"]  # fmt: skip
+            m["static_load_N"] = wagon.static_load
+            m["contact_stiffness_N_m"] = linear_stiffness(wagon.static_load, contact)
+            out.append((key, m))
+    return out
+
+
+class CaseStore:
+    """Append-only JSON-lines file of finished cases, next to the study's output."""
+
+    def __init__(self, out: Path) -> None:
+        self.path = out.with_name(out.name + ".cases.jsonl")
+
+    def load(self) -> dict[str, dict[str, Any]]:
+        """Finished cases by key; a torn last line (a killed writer) is skipped."""
+        done: dict[str, dict[str, Any]] = {}
+        if not self.path.exists():
+            return done
+        with self.path.open() as f:
+            for line in f:
+                try:
+                    rec = json.loads(line)
+                    done[rec["key"]] = rec["metrics"]
+                except (json.JSONDecodeError, KeyError, TypeError):
+                    continue
+        return done
+
+    def append(self, records: list[tuple[str, dict[str, Any]]]) -> None:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        with self.path.open("a") as f:
+            for key, metrics in records:
+                f.write(json.dumps({"key": key, "metrics": metrics}) + "\n")
+            f.flush()
+            os.fsync(f.fileno())
+
+
+@dataclass
+class SweepReport:
+    """What a sweep did: counts [-], wall time [s], files written."""
+
+    total: int
+    computed: int
+    reused: int
+    seconds: float
+    files: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"total": self.total, "computed": self.computed, "reused": self.reused,
+                "seconds": self.seconds, "files": self.files}  # fmt: skip
+
+
+def _client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
+    from distributed import Client, LocalCluster
+
+    address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
+    if address:
+        return Client(address, timeout="20s"), None
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(
+        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+    )
+    return Client(cluster), cluster
+
+
+def _progress(total: int, done: int, quiet: bool) -> Any:
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    class Rate(TextColumn):
+        def __init__(self) -> None:
+            super().__init__("")
+
+        def render(self, task: Any) -> Any:
+            from rich.text import Text
+
+            speed = task.finished_speed or task.speed
+            return Text(f"{speed:,.0f} cases/s" if speed else "")
+
+    bar = Progress(
+        TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), Rate(), TimeRemainingColumn(),
+        disable=quiet or not sys.stderr.isatty(), transient=False,
+    )  # fmt: skip
+    return bar
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    batch_size: int | None = None,
+    csv: bool = False,
+    force: bool = False,
+    quiet: bool = False,
+) -> SweepReport:
+    """Run (or finish) the study; see the module docstring for the contract."""
+    t0 = time.perf_counter()
+    out = Path(out)
+    if out.suffix not in (".nc", ".zarr"):
+        raise ParameterError(f"--out {out}: the study is written as .nc (netCDF) or .zarr")
+    s = spec.settings
+    cases = spec.cases()
+    params = [case_parameters(spec, c) for c in cases]
+    keys = [case_key(*p, s) for p in params]
+    store = CaseStore(out)
+    done = store.load()
+    todo = [i for i, k in enumerate(keys) if k not in done]
+    reused = len(cases) - len(todo)
+    if not todo and out.exists() and not force:
+        return SweepReport(len(cases), 0, reused, time.perf_counter() - t0, [str(out)])
+    if out.exists() and not force:
+        raise ParameterError(f"--out {out} exists; add --force to replace it")
+    if todo:
+        _compute(todo, keys, params, s, store, workers, scheduler, batch_size, quiet, reused, len(cases))
+        done = store.load()
+    missing = [k for k in keys if k not in done]
+    if missing:  # pragma: no cover - every future was awaited
+        raise RuntimeError(f"{len(missing)} cases have no result")
+    ds = assemble(spec, keys, done)
+    files = [str(out)]
+    write_dataset(ds, out)
+    if csv:
+        csv_path = out.with_suffix(".csv")
+        df = ds.drop_vars([v for v in ds.data_vars if ds[v].ndim == 0]).to_dataframe()
+        _write_atomic(csv_path, lambda p: df.to_csv(p, float_format="%.9g"))
+        files.append(str(csv_path))
+    return SweepReport(len(cases), len(todo), reused, time.perf_counter() - t0, files)
+
+
+def _compute(
+    todo: list[int], keys: list[str], params: list[Any], s: SolverSettings, store: CaseStore,
+    workers: int | None, scheduler: str | None, batch_size: int | None, quiet: bool, reused: int, total: int,
+) -> None:  # fmt: skip
+    from distributed import as_completed
+
+    groups: dict[tuple[Track, float], list[int]] = defaultdict(list)
+    for i in todo:
+        wagon, track, contact, flat, speed = params[i]
+        groups[(track, speed)].append(i)
+    client, cluster = _client(workers, scheduler)
+    try:
+        n_workers = max(len(client.scheduler_info()["workers"]), 1)
+        size = batch_size or int(min(100, max(1, math.ceil(len(todo) / (8 * n_workers)))))
+        futures = []
+        for (track, speed), idx in groups.items():
+            kern = client.submit(kernel_task, track, speed, s, pure=False)
+            for b in range(0, len(idx), size):
+                items = [(keys[i], *params[i]) for i in idx[b : b + size]]
+                futures.append(client.submit(batch_task, items, s, kern, pure=False))
+        with _progress(total, reused, quiet) as bar:
+            task = bar.add_task("sweep", total=total, completed=reused)
+            for fut in as_completed(futures):
+                records = fut.result()
+                store.append(records)
+                bar.advance(task, len(records))
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) -> Any:
+    """The study as an xarray Dataset: one dimension per axis, metrics as variables, provenance attributes."""
+    import xarray as xr
+
+    shape = spec.shape
+    dims = [dimension_name(a) for a in spec.axes]
+    coords: dict[str, Any] = {}
+    for axis, dim in zip(spec.axes, dims, strict=True):
+        long_name, unit = BASIC_AXES.get(axis, (axis, ""))
+        if axis not in BASIC_AXES:
+            unit = _si_unit(axis)
+        attrs = {"long_name": long_name} | ({"units": unit} if unit else {})
+        values = np.array(spec.axes[axis], dtype=object if axis in ("wagon", "contact") else float)
+        coords[dim] = (dim, values.astype(str) if values.dtype == object else values, attrs)
+    data = {}
+    for key, (description, unit) in METRICS.items():
+        if key == "speed_km_h":
+            continue
+        values = np.array([done[k][key] for k in keys]).reshape(shape)
+        if key == "suspension_slipped":
+            values = values.astype(np.int8)
+        elif key == "stick_to_slip_transitions":
+            values = values.astype(np.int32)
+        attrs = {"long_name": description, "units": UNITS[unit]}
+        data[VARIABLE_NAMES[key]] = (dims, values, attrs)
+    base = {
+        "track": presets.track(spec.track).to_dict(),
+        "wagons": {w: presets.wagon(w).to_dict() for w in spec.axes["wagon"]},
+    }
+    attrs = {
+        "title": "wheelflat parameter study",
+        "source": f"wheelflat {__version__}, fast solver",
+        "Conventions": "CF-1.10",
+        "wheelflat_version": __version__,
+        "sweep_spec_json": json.dumps(spec.to_dict()),
+        "base_parameters_json": json.dumps(base),
+        "solver_settings_json": json.dumps(spec.settings.to_dict()),
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _si_unit(axis: str) -> str:
+    group, fld = canonical_parameter(axis).split(".")
+    units = {
+        "carbody_mass": "kg", "wheel_mass": "kg", "wheel_radius": "m", "suspension_stiffness": "N m-1",
+        "friction_static": "1", "friction_kinetic": "1", "gravity": "m s-2", "rail_modulus": "Pa",
+        "rail_inertia": "m4", "rail_mass": "kg m-1", "pad_stiffness": "N m-2", "pad_damping": "N s m-2",
+        "sleeper_mass": "kg m-1", "ballast_stiffness": "N m-2", "ballast_damping": "N s m-2",
+        "hertz_constant": "N m-1.5", "stiffness": "N m-1",
+    }  # fmt: skip
+    return units.get(fld, "")
+
+
+def write_dataset(ds: Any, out: Path) -> None:
+    """Write atomically: to a temporary name beside ``out``, then rename over it."""
+    if out.suffix == ".nc":
+        _write_atomic(out, lambda p: ds.to_netcdf(p))
+        return
+    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    ds.to_zarr(tmp, mode="w", zarr_format=2, consolidated=True)
+    if out.exists():
+        old = out.with_name(f".{out.name}.{os.getpid()}.old")
+        os.replace(out, old)
+        os.replace(tmp, out)
+        shutil.rmtree(old, ignore_errors=True)
+    else:
+        os.replace(tmp, out)
+
+
+def open_study(path: str | Path) -> Any:
+    """Open a study written by :func:`run_sweep`; refuse files that are not ours."""
+    import xarray as xr
+
+    p = Path(path)
+    if not p.exists():
+        raise ParameterError(f"{p}: no such file")
+    try:
+        ds = xr.open_zarr(p) if p.suffix == ".zarr" else xr.open_dataset(p)
+    except Exception as e:
+        raise ParameterError(f"{p}: cannot be read as netCDF/Zarr ({type(e).__name__})") from None
+    if "sweep_spec_json" not in ds.attrs:
+        ds.close()
+        raise ParameterError(f"{p}: not a wheelflat study (no sweep_spec_json attribute)")
+    return ds

@@ -1,0 +1,214 @@
+"""Parameter studies: spec parsing, equality with single runs, real Dask clusters, resume, plots."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import wheelflat
+from wheelflat.cli import main
+from wheelflat.params import Flat, ParameterError
+from wheelflat.sweep import CaseStore, run_sweep
+from wheelflat.sweepspec import build_spec, parse_values
+
+SMALL = {"wagon": "esx-loaded,esx-empty", "speed": "40,120", "flat_depth": "0.2,0.6"}
+
+
+def test_ranges_and_lists():
+    assert parse_values("speed", "10:120:10") == [float(v) for v in range(10, 121, 10)]
+    assert parse_values("speed", "120:10:-55") == [120.0, 65.0, 10.0]
+    assert parse_values("flat_depth", "0.2,0.4") == [0.2, 0.4]
+    spec = build_spec(options=SMALL, sets=["wagon.k=2.0e6,2.57e6"])
+    assert spec.shape == (2, 2, 2, 1, 1, 2) and spec.size == 16
+    assert list(spec.axes)[-1] == "wagon.suspension_stiffness"
+
+
+@pytest.mark.parametrize(
+    "options, sets, needle",
+    [
+        ({"speed": "10:120:-10"}, [], "goes away"),
+        ({"speed": "10:120:0"}, [], "non-zero"),
+        ({"speed": ","}, [], "no values"),
+        ({"speed": "10:20"}, [], "start:stop:step"),
+        ({"flat_depth": "0.2,abc"}, [], "not a number"),
+        ({"wagon": "esx-loaded,esx-full"}, [], "esx-full"),
+        ({}, ["wagon.spring=1e6"], "unknown sweep parameter 'wagon.spring'"),
+        ({}, ["bogie.k=1e6"], "unknown sweep parameter 'bogie.k'"),
+        ({}, ["wagon.k"], "NAME=VALUES"),
+        ({"contact": "linear,plastic"}, [], "plastic"),
+    ],
+)
+def test_bad_specs_fail_with_one_line(options, sets, needle, tmp_path, capsys):
+    with pytest.raises(ParameterError, match=needle):
+        build_spec(options=options, sets=sets)
+    args = ["sweep", "--out", str(tmp_path / "s.nc")]
+    for k, v in options.items():
+        args += [f"--{k.replace('_', '-')}", v]
+    for item in sets:
+        args += ["--set", item]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "Traceback" not in err[0]
+
+
+def test_toml_spec_file(tmp_path):
+    f = tmp_path / "sweep.toml"
+    f.write_text('[sweep]\nwagon = ["esx-empty"]\nspeed = "60:120:30"\n[sweep.set]\n"wagon.mu_c" = [0.2, 0.33]\n'
+                 "[solver]\nrevolutions = 0.6\n")  # fmt: skip
+    spec = build_spec(spec_file=f, options={"flat_depth": "0.3"})
+    assert spec.axes["speed"] == [60.0, 90.0, 120.0] and spec.axes["flat_depth"] == [0.3]
+    assert spec.axes["wagon.friction_kinetic"] == [0.2, 0.33] and spec.settings.revolutions == 0.6
+    f.write_text("[sweep\nspeed = 1")
+    with pytest.raises(ParameterError, match="not valid TOML"):
+        build_spec(spec_file=f)
+    f.write_text("[sweep]\nspeeds = [1]\n")
+    with pytest.raises(ParameterError, match="unknown sweep keys"):
+        build_spec(spec_file=f)
+
+
+def test_sweep_equals_single_runs_and_carries_provenance(tmp_path):
+    spec = build_spec(options=SMALL, sets=["wagon.k=2.0e6"], settings={"revolutions": 0.6})
+    report = run_sweep(spec, tmp_path / "s.nc", workers=1, quiet=True)
+    assert report.computed == 8 and report.reused == 0
+    ds = xr.open_dataset(tmp_path / "s.nc")
+    assert ds["dynamic_force_max"].dims == ("wagon", "speed", "flat_depth", "flat_length", "contact",
+                                            "wagon_suspension_stiffness")  # fmt: skip
+    assert ds["dynamic_force_max"].attrs["units"] == "N" and ds["speed"].attrs["units"] == "km/h"
+    assert json.loads(ds.attrs["sweep_spec_json"])["axes"]["speed"] == [40.0, 120.0]
+    assert json.loads(ds.attrs["solver_settings_json"])["revolutions"] == 0.6
+    for w in ("esx-loaded", "esx-empty"):
+        for v in (40.0, 120.0):
+            for e in (0.2, 0.6):
+                wagon = wheelflat.presets.wagon(w).replace(suspension_stiffness=2.0e6)
+                m = wheelflat.simulate(wagon=wagon, speed=v / 3.6, flat=Flat(depth=e * 1e-3), revolutions=0.6,
+                                       metrics_only=True).metrics  # fmt: skip
+                sel = ds.sel(wagon=w, speed=v, flat_depth=e).squeeze()
+                assert float(sel["contact_force_max"]) == m["contact_force_max_N"]
+                assert float(sel["carbody_acceleration_max"]) == m["carbody_acceleration_max_m_s2"]
+                assert bool(sel["suspension_slipped"]) == m["suspension_slipped"]
+                assert int(sel["stick_to_slip_transitions"]) == m["stick_to_slip_transitions"]
+    ds.close()
+    # a second run of the same study computes nothing; --force rewrites from the stored cases
+    assert run_sweep(spec, tmp_path / "s.nc", workers=1, quiet=True).computed == 0
+    assert run_sweep(spec, tmp_path / "s.nc", workers=1, quiet=True, force=True).computed == 0
+
+
+def test_zarr_output_and_csv(tmp_path):
+    spec = build_spec(options={"speed": "60,120"}, settings={"revolutions": 0.6})
+    report = run_sweep(spec, tmp_path / "s.zarr", workers=1, quiet=True, csv=True)
+    ds = xr.open_zarr(tmp_path / "s.zarr")
+    assert ds.sizes["speed"] == 2 and "contact_force_max" in ds
+    assert (tmp_path / "s.csv").read_text().count("\n") == 3
+    assert str(tmp_path / "s.csv") in report.files
+
+
+def _cli(*args: str, **kw) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "wheelflat", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)  # fmt: skip
+
+
+# a study of ~2-4 s on two workers: 10 km/h cases are the longest
+MID = ["--speed", "10:30:2", "--flat-depth", "0.1:0.6:0.1", "--wagon", "esx-loaded,esx-empty"]
+
+
+def _wait_for_lines(path: Path, n: int, proc: subprocess.Popen, timeout: float = 60.0) -> None:
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if path.exists() and path.read_text().count("\n") >= n:
+            return
+        if proc.poll() is not None:
+            raise AssertionError(f"sweep ended early: {proc.stderr.read() if proc.stderr else ''}")
+        time.sleep(0.05)
+    raise AssertionError("sweep made no progress")
+
+
+@pytest.mark.slow
+def test_interrupt_and_resume(tmp_path):
+    out = tmp_path / "s.nc"
+    proc = _cli("sweep", "--out", str(out), "--workers", "2", "--batch-size", "2", *MID)
+    store = CaseStore(out)
+    _wait_for_lines(store.path, 20, proc)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "Traceback" not in err
+    kept = len(store.load())
+    total = 11 * 6 * 2
+    assert 20 <= kept < total and not out.exists()
+    proc = _cli("sweep", "--out", str(out), "--workers", "2", "--json", *MID)
+    stdout, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err
+    report = json.loads(stdout)
+    assert report["computed"] == total - kept and report["reused"] == kept
+    # identical to the study run in one go
+    ref = tmp_path / "ref.nc"
+    assert main(["sweep", "--out", str(ref), "--workers", "2", *MID]) == 0
+    a, b = xr.open_dataset(out), xr.open_dataset(ref)
+    xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
+    a.close()
+    b.close()
+
+
+@pytest.mark.slow
+def test_real_scheduler_two_workers_and_a_killed_worker(tmp_path):
+    sched_file = tmp_path / "scheduler.json"
+    env = os.environ | {"PYTHONWARNINGS": "ignore"}
+    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]  # fmt: skip
+    try:
+        t0 = time.time()
+        while not sched_file.exists() and time.time() - t0 < 30:
+            time.sleep(0.1)
+        address = json.loads(sched_file.read_text())["address"]
+        workers = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file",
+                                     str(sched_file), "--nthreads", "1", "--no-nanny", "--no-dashboard"],
+                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+                   for _ in range(2)]  # fmt: skip
+        procs += workers
+        from distributed import Client
+
+        with Client(address) as c:
+            c.wait_for_workers(2, timeout=60)
+        out = tmp_path / "remote.nc"
+        proc = _cli("sweep", "--out", str(out), "--scheduler", address, "--batch-size", "2", *MID)
+        _wait_for_lines(CaseStore(out).path, 10, proc)
+        workers[0].kill()  # one worker dies mid-sweep
+        _, err = proc.communicate(timeout=180)
+        assert proc.returncode == 0, err
+        local = tmp_path / "local.nc"
+        assert main(["sweep", "--out", str(local), "--workers", "2", *MID]) == 0
+        a, b = xr.open_dataset(out), xr.open_dataset(local)
+        assert int(np.isnan(a["contact_force_max"]).sum()) == 0
+        xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
+        a.close()
+        b.close()
+    finally:
+        for p in procs:
+            p.kill()
+            p.wait()
+
+
+def test_plot_study(tmp_path, capsys):
+    spec = build_spec(options={"speed": "40,80,120", "wagon": "esx-loaded,esx-empty"}, settings={"revolutions": 0.6})
+    run_sweep(spec, tmp_path / "s.nc", workers=1, quiet=True)
+    assert main(["plot", str(tmp_path / "s.nc"), "--out", str(tmp_path / "figs")]) == 0
+    pngs = sorted(p.name for p in (tmp_path / "figs").glob("*.png"))
+    assert "s_dynamic_force_max_vs_speed.png" in pngs and "s_dynamic_force_max_map.png" in pngs
+    assert main(["plot", str(tmp_path / "s.nc"), "--metric", "nonsense"]) == 2
+    # a netCDF file that is not a study, and a file that is not netCDF
+    xr.Dataset({"x": ("t", [1.0])}).to_netcdf(tmp_path / "foreign.nc")
+    (tmp_path / "junk.nc").write_text("not netcdf")
+    capsys.readouterr()
+    for name in ("foreign.nc", "junk.nc", "missing.nc"):
+        assert main(["plot", str(tmp_path / name)]) == 2
+        assert len(capsys.readouterr().err.strip().splitlines()) == 1

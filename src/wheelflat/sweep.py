@@ -17,7 +17,6 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
-import math
 import os
 import shutil
 import sys
@@ -35,6 +34,7 @@ from .fast import solve_fast
 from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
 from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
 from .results import METRICS, _write_atomic
+from .solver import window_steps
 from .sweepspec import BASIC_AXES, SweepSpec, canonical_parameter
 
 #: metric key -> dataset variable name (CF style: the unit goes in the attributes)
@@ -110,10 +110,18 @@ def batch_task(items: list[tuple[str, Wagon, Track, Contact, Flat, float]], sett
 
 
 class CaseStore:
-    """Append-only JSON-lines file of finished cases, next to the study's output."""
+    """Append-only JSON-lines file of finished cases, next to the study's output.
+
+    Every batch is flushed to the operating system as it arrives (a killed process loses nothing), and
+    synced to disk at most every ``SYNC_INTERVAL`` seconds and when the store is closed.
+    """
+
+    SYNC_INTERVAL = 2.0  # [s]
 
     def __init__(self, out: Path) -> None:
         self.path = out.with_name(out.name + ".cases.jsonl")
+        self._file: Any = None
+        self._synced = 0.0
 
     def load(self) -> dict[str, dict[str, Any]]:
         """Finished cases by key; a torn last line (a killed writer) is skipped."""
@@ -130,12 +138,24 @@ class CaseStore:
         return done
 
     def append(self, records: list[tuple[str, dict[str, Any]]]) -> None:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        with self.path.open("a") as f:
-            for key, metrics in records:
-                f.write(json.dumps({"key": key, "metrics": metrics}) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
+        if self._file is None:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._file = self.path.open("a")
+            if self._file.tell() and not self.path.read_bytes().endswith(b"\n"):
+                self._file.write("\n")  # end a line torn by a killed writer
+        for key, metrics in records:
+            self._file.write(json.dumps({"key": key, "metrics": metrics}) + "\n")
+        self._file.flush()
+        if time.monotonic() - self._synced > self.SYNC_INTERVAL:
+            os.fsync(self._file.fileno())
+            self._synced = time.monotonic()
+
+    def close(self) -> None:
+        if self._file is not None:
+            self._file.flush()
+            os.fsync(self._file.fileno())
+            self._file.close()
+            self._file = None
 
 
 @dataclass
@@ -153,16 +173,27 @@ class SweepReport:
                 "seconds": self.seconds, "files": self.files}  # fmt: skip
 
 
+def local_cluster(workers: int | None = None) -> Any:
+    """A LocalCluster of ``workers`` single-threaded processes (default: the CPU count), set up for sweeps."""
+    import dask
+    from distributed import LocalCluster
+
+    n = workers or os.cpu_count() or 1
+    # distributed sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which makes the kernel fits (large
+    # temporary arrays) about twice as slow; leave glibc's default in our local workers
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+        return LocalCluster(
+            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+        )
+
+
 def _client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
     if address:
         return Client(address, timeout="20s"), None
-    n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(
-        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
-    )
+    cluster = local_cluster(workers)
     return Client(cluster), cluster
 
 
@@ -241,16 +272,26 @@ def _compute(
     for i in todo:
         wagon, track, contact, flat, speed = params[i]
         groups[(track, speed)].append(i)
+    cost = {i: window_steps(params[i][0], params[i][4], s) for i in todo}  # time steps of each case
     client, cluster = _client(workers, scheduler)
     try:
         n_workers = max(len(client.scheduler_info()["workers"]), 1)
-        size = batch_size or int(min(100, max(1, math.ceil(len(todo) / (8 * n_workers)))))
+        # batches of about 1/16 of a worker's share of the steps (at least 2e5 steps, ~15 ms), at most
+        # batch_size cases; the costliest groups (lowest speeds) go first so that the end is balanced
+        target = max(2e5, sum(cost.values()) / (16 * n_workers))
         futures = []
-        for (track, speed), idx in groups.items():
+        for (track, speed), idx in sorted(groups.items(), key=lambda g: -sum(cost[i] for i in g[1])):
             kern = client.submit(kernel_task, track, speed, s, pure=False)
-            for b in range(0, len(idx), size):
-                items = [(keys[i], *params[i]) for i in idx[b : b + size]]
-                futures.append(client.submit(batch_task, items, s, kern, pure=False))
+            batch: list[int] = []
+            steps = 0
+            for n, i in enumerate(idx):
+                batch.append(i)
+                steps += cost[i]
+                full = len(batch) == batch_size if batch_size else steps >= target
+                if full or n == len(idx) - 1:
+                    items = [(keys[j], *params[j]) for j in batch]
+                    futures.append(client.submit(batch_task, items, s, kern, pure=False))
+                    batch, steps = [], 0
         with _progress(total, reused, quiet) as bar:
             task = bar.add_task("sweep", total=total, completed=reused)
             for fut in as_completed(futures):
@@ -258,6 +299,7 @@ def _compute(
                 store.append(records)
                 bar.advance(task, len(records))
     finally:
+        store.close()
         client.close()
         if cluster is not None:
             cluster.close()

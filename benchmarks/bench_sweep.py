@@ -24,9 +24,9 @@ from wheelflat.sweepspec import build_spec
 
 warnings.filterwarnings("ignore")
 
-STUDY_1000 = {"speed": "10:120:12.2", "flat_depth": "0.1:1.0:0.1", "flat_length": "40:80:10",
+STUDY_1000 = {"speed": "10:120:12.2", "flat_depth": "0.08:0.8:0.08", "flat_length": "60:100:10",
               "wagon": "esx-loaded,esx-empty"}  # fmt: skip
-STUDY_10000 = {"speed": "12:130:2", "flat_depth": "0.1:1.0:0.1", "flat_length": "40:100:20",
+STUDY_10000 = {"speed": "12:130:2", "flat_depth": "0.08:0.8:0.08", "flat_length": "60:120:20",
                "wagon": "esx-loaded,esx-empty", "contact": "linear,hertz"}  # fmt: skip
 
 

@@ -15,7 +15,7 @@ from typing import Annotated, Any
 import typer
 
 from . import __version__, presets
-from .params import Contact, Flat, ParameterError, SolverSettings
+from .params import Contact, Flat, NumericalError, ParameterError, SolverSettings
 
 app = typer.Typer(
     add_completion=False, no_args_is_help=True, help="Freight wagon with a wheel flat on ballasted track."
@@ -54,12 +54,22 @@ def run(
     out: Annotated[Path | None, typer.Option(help="Folder for run.nc, run.csv, run.json (and run.png).")] = None,
     plot: Annotated[bool, typer.Option("--plot", help="With --out: also write run.png.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object of metrics on stdout.")] = False,
+    metrics_only: Annotated[
+        bool, typer.Option("--metrics-only", help="Keep only the metrics (long windows; no --out files).")
+    ] = False,
+    force: Annotated[bool, typer.Option("--force", help="Replace existing run files in --out.")] = False,
 ) -> None:
     """Simulate one run and print its metrics."""
     from .api import simulate
 
     if plot and out is None:
         raise UserError("--plot needs --out DIR to write the PNG into")
+    if metrics_only and out is not None:
+        raise UserError("--metrics-only keeps no time series to write: drop --out or --metrics-only")
+    if out is not None and not force:
+        existing = [p.name for p in (out / "run.nc", out / "run.csv", out / "run.json", out / "run.png") if p.exists()]
+        if existing:
+            raise UserError(f"--out {out} already holds {', '.join(existing)}; add --force to replace them")
     settings = SolverSettings(revolutions=revolutions) if dt is None else SolverSettings(revolutions=revolutions, dt=dt)
     if contact not in ("linear", "hertz"):
         raise UserError(f"--contact = {contact!r} is not one of linear, hertz")
@@ -74,6 +84,7 @@ def run(
         ),
         settings=settings,
         solver=solver,
+        metrics_only=metrics_only,
     )
     files: list[str] = []
     if out is not None:
@@ -99,10 +110,15 @@ def reproduce(
     ] = None,
     dt: Annotated[float | None, typer.Option(help="Time step [s] (default 1e-5).")] = None,
     solver: Annotated[str, typer.Option(help="fast (default) or reference.")] = "fast",
+    force: Annotated[bool, typer.Option("--force", help="Replace existing figures and data in --out.")] = False,
 ) -> None:
     """Make the seed paper's Figs. 4-8, their data, and a summary beside the paper's numbers."""
+    from .reproduce import OUTPUTS
     from .reproduce import reproduce as make
 
+    existing = [name for name in OUTPUTS if (out / name).exists()]
+    if existing and not force:
+        raise UserError(f"--out {out} already holds {', '.join(existing[:3])}...; add --force to replace them")
     settings = SolverSettings() if dt is None else SolverSettings(dt=dt)
     for p in make(out, settings=settings, workers=workers, solver=solver):
         print(f"wrote {p}")
@@ -219,6 +235,9 @@ def main(argv: list[str] | None = None) -> int:
     except (ParameterError, UserError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except NumericalError as e:
+        print(f"error: {e}; no results were written (try a smaller --dt)", file=sys.stderr)
+        return 1
     except Exception as e:
         exit_code = getattr(e, "exit_code", None)
         if hasattr(e, "format_message") and isinstance(exit_code, int):

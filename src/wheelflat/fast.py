@@ -16,10 +16,11 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from .checks import check_run, check_series_memory
 from .contact import linear_stiffness, static_deflection
 from .kernel import TrackKernel, track_kernel
-from .params import Contact, Flat, SolverSettings, Track, Wagon
-from .solver import check_run, window_steps
+from .params import Contact, Flat, NumericalError, SolverSettings, Track, Wagon
+from .solver import window_steps
 
 # columns of the series array
 T_Q, T_ZC, T_ZW, T_VC, T_VW, T_RAIL, T_R, T_FR, T_AC, T_AW, T_STUCK = range(11)
@@ -227,6 +228,8 @@ def solve_fast(
     if kernel is None:
         kernel = track_kernel(track, speed, settings)
     n = window_steps(wagon, speed, settings)
+    if keep_series:
+        check_series_memory(n, settings)
     Qo = wagon.static_load
     kH = linear_stiffness(Qo, contact)
     hertz = contact.law == "hertz"
@@ -259,7 +262,7 @@ def solve_fast(
         metrics,
     )
     if metrics[7] >= 0:
-        raise FloatingPointError(f"non-finite state at step {int(metrics[7])} (t = {metrics[7] * settings.dt:.6g} s)")
+        raise NumericalError(f"non-finite state at step {int(metrics[7])} (t = {metrics[7] * settings.dt:.6g} s)")
     out: dict[str, Any] = {
         "metrics": {
             "contact_force_max_N": float(metrics[0]),

@@ -18,6 +18,10 @@ class ParameterError(ValueError):
     """A model or solver parameter is missing, non-finite or implausible."""
 
 
+class NumericalError(RuntimeError):
+    """The time march produced a non-finite state; nothing is returned or written."""
+
+
 def check_range(name: str, value: float, unit: str, lo: float, hi: float, hint: str = "") -> float:
     """Return ``float(value)`` if it is finite and in ``[lo, hi]``, else raise.
 
@@ -29,6 +33,8 @@ def check_range(name: str, value: float, unit: str, lo: float, hi: float, hint: 
     lo, hi : plausible bounds [unit]
     hint : extra text appended to the message (e.g. a unit-prefix hint)
     """
+    if isinstance(value, bool | str):
+        raise ParameterError(f"{name} = {value!r} is not a number (expected {unit})")
     try:
         v = float(value)
     except (TypeError, ValueError):

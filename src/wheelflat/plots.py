@@ -59,10 +59,16 @@ def plot_result(result: Result, ax: Any = None) -> Any:
 
 
 def save_figure(fig: Any, path: Any) -> None:
-    """Save and close a figure."""
+    """Save a figure as PNG atomically (temporary name, then rename) and close it."""
+    from pathlib import Path
+
+    from .results import _write_atomic
+
     plt = _pyplot()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    try:
+        _write_atomic(Path(path), lambda p: fig.savefig(p, dpi=120, format="png"))
+    finally:
+        plt.close(fig)
 
 
 def figure_flat(x: np.ndarray, r: np.ndarray, x_detail: np.ndarray, r_detail: np.ndarray) -> Any:

@@ -24,6 +24,8 @@ from .results import Result, _write_atomic
 
 SPEEDS_KMH = np.arange(10.0, 121.0, 10.0)
 FIG5_REVOLUTIONS = 1.48
+#: the files `reproduce` writes
+OUTPUTS = [f"fig{i}.{ext}" for i in range(4, 9) for ext in ("png", "csv")] + ["summary.md", "reproduce.json"]
 PAPER = {
     "peak_e02_kN": 169.0,
     "peak_e04_kN": 273.0,

@@ -20,60 +20,16 @@ that faster solvers are checked against.
 from __future__ import annotations
 
 import math
-import warnings
 from typing import Any
 
 import numpy as np
 
+from .checks import check_run, check_series_memory
 from .contact import contact_force, linear_stiffness, static_deflection
-from .flat import flat_excitation, passage_time
-from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
-from .track import GreenFunction, critical_speed, green_function
+from .flat import flat_excitation
+from .params import Contact, Flat, NumericalError, ParameterError, SolverSettings, Track, Wagon
+from .track import GreenFunction, green_function
 from .vehicle import WagonModel, WagonState
-
-#: fewest time steps per period of the wheel on the contact spring, 2 pi sqrt(Mw / kH)
-STEPS_PER_CONTACT_PERIOD = 100
-#: fewest time steps while the flat rolls over the rail, 2l / V
-STEPS_PER_FLAT_PASSAGE = 40
-#: largest speed, as a fraction of the track's critical speed, for which results are returned
-CRITICAL_SPEED_LIMIT = 0.7
-
-
-def check_run(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: float, settings: SolverSettings) -> None:
-    """Refuse a run whose numbers the method cannot be trusted for; raise :class:`ParameterError`.
-
-    * speed: positive and below ``CRITICAL_SPEED_LIMIT`` of the track's critical speed;
-    * time step: at least ``STEPS_PER_CONTACT_PERIOD`` steps per contact period and
-      ``STEPS_PER_FLAT_PASSAGE`` steps per passage of the flat.
-    """
-    if not (math.isfinite(speed) and 0.1 < speed <= 120.0):
-        raise ParameterError(
-            f"speed = {speed * 3.6:g} km/h is outside the plausible range [0.36, 432] km/h "
-            "(the API takes m/s, the CLI km/h)"
-        )
-    v_cr = critical_speed(track)
-    if speed >= CRITICAL_SPEED_LIMIT * v_cr:
-        raise ParameterError(
-            f"speed = {speed * 3.6:g} km/h is too close to the track's critical speed {v_cr * 3.6:.0f} km/h "
-            f"(limit {CRITICAL_SPEED_LIMIT:.0%} of it)"
-        )
-    kH = linear_stiffness(wagon.static_load, contact)
-    period = 2 * math.pi * math.sqrt(wagon.wheel_mass / kH)
-    dt_max = period / STEPS_PER_CONTACT_PERIOD
-    if flat.depth > 0:
-        dt_max = min(dt_max, passage_time(speed, flat) / STEPS_PER_FLAT_PASSAGE)
-    if settings.dt > dt_max:
-        raise ParameterError(
-            f"solver.dt = {settings.dt:g} s is too coarse: at most {dt_max:.3g} s for this contact stiffness "
-            f"({STEPS_PER_CONTACT_PERIOD} steps per {period * 1e3:.2f} ms contact period) and flat passage "
-            f"({STEPS_PER_FLAT_PASSAGE} steps per {passage_time(speed, flat) * 1e3:.2f} ms)"
-        )
-    if wagon.friction_static < wagon.friction_kinetic:
-        warnings.warn(
-            f"wagon.friction_static = {wagon.friction_static:g} is below wagon.friction_kinetic = "
-            f"{wagon.friction_kinetic:g}; stick holds while the demand is at most the larger one (NOTES item 6)",
-            stacklevel=3,
-        )
 
 
 def window_steps(wagon: Wagon, speed: float, settings: SolverSettings) -> int:
@@ -115,6 +71,7 @@ def solve_reference(
     elif not (math.isclose(green.dt, dt) and math.isclose(green.speed, speed)):
         raise ParameterError(f"green function is for dt={green.dt:g} s, V={green.speed:g} m/s, not this run")
     n = window_steps(wagon, speed, settings)
+    check_series_memory(n, settings)
     t = np.arange(n + 1) * dt
     r = flat_excitation(t, speed, wagon.wheel_radius, flat)
 
@@ -149,7 +106,7 @@ def solve_reference(
         out["friction"][i], out["ac"][i], out["aw"][i] = s.friction, s.ac, s.aw
         stuck[i] = s.stuck
         if not (math.isfinite(s.zw) and math.isfinite(s.dQ)):
-            raise FloatingPointError(f"non-finite state at step {i} (t = {i * dt:.6g} s)")
+            raise NumericalError(f"non-finite state at step {i} (t = {i * dt:.6g} s)")
 
     return {
         "t": t,

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from . import __version__, presets
+from .checks import check_run
 from .contact import linear_stiffness
 from .fast import solve_fast
 from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
@@ -187,6 +188,11 @@ def local_cluster(workers: int | None = None) -> Any:
         )
 
 
+def _describe(case: dict[str, Any]) -> str:
+    units = {"speed": " km/h", "flat_depth": " mm", "flat_length": " mm"}
+    return ", ".join(f"{k}={v:g}{units.get(k, '')}" if isinstance(v, float) else f"{k}={v}" for k, v in case.items())
+
+
 def _client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
     from distributed import Client
 
@@ -235,7 +241,14 @@ def run_sweep(
         raise ParameterError(f"--out {out}: the study is written as .nc (netCDF) or .zarr")
     s = spec.settings
     cases = spec.cases()
-    params = [case_parameters(spec, c) for c in cases]
+    params = []
+    for c in cases:  # every case is checked here, before any work is sent out
+        try:
+            p = case_parameters(spec, c)
+            check_run(*p[:4], p[4], s)
+        except ParameterError as e:
+            raise ParameterError(f"case {_describe(c)}: {e}") from None
+        params.append(p)
     keys = [case_key(*p, s) for p in params]
     store = CaseStore(out)
     done = store.load()

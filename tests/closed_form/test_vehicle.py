@@ -107,8 +107,8 @@ def test_stick_limit_is_mu_times_suspension_load(loaded, factor, sticks):
 
 
 def test_mu_static_below_kinetic_is_warned_about(loaded, track):
+    from wheelflat.checks import check_run
     from wheelflat.params import Contact, Flat, SolverSettings
-    from wheelflat.solver import check_run
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

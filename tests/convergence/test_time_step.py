@@ -37,24 +37,23 @@ def _errors(runs, ref, name="Q"):
 @pytest.mark.parametrize(
     "case, min_order",
     [
-        # locked suspension, contact kept: smooth, velocity Verlet + hat convolution -> order 2
+        # locked suspension, contact kept: smooth, velocity Verlet + hat convolution -> order 2 (measured 2.02, 2.02)
         (("esx-loaded", 40.0, 0.2, "linear"), 1.8),
-        # stick-slip during the impact: event handling keeps it near 2 (measured 2.0)
+        # stick-slip during the impact: event handling keeps it near 2 (measured 1.86, 2.02)
         (("esx-loaded", 120.0, 0.2, "linear"), 1.7),
-        # Hertz contact with loss and return of contact (measured 1.9-2.2)
+        # Hertz contact with loss and return of contact (measured 2.18, 1.97)
         (("esx-loaded", 120.0, 0.6, "hertz"), 1.6),
     ],
 )
 def test_contact_force_history_converges_at_second_order(case, min_order):
     # the reference solver; the fast one is held to it at equal dt in tests/fast (its track kernel is
     # refitted for each dt, which leaves a floor of ~1e-4 Qo in a convergence study of its own)
-    dts = [4e-5, 2e-5, 1e-5]
-    runs = _runs(*case, dts + [1.25e-6])
+    dts = [3.2e-5, 1.6e-5, 8e-6]  # the coarsest passes the time-step check for the Hertz stiffness too
+    runs = _runs(*case, dts + [1e-6])
     err = _errors(runs[:-1], runs[-1])
     order = np.log2(err[:-1] / err[1:])
     assert np.all(order > min_order), f"errors {err} N, observed orders {order}"
-    # at the default step the force history is within 5e-4 of the peak force of the converged one
-    # (measured: 7.5 N of 167 kN linear, 104 N of 393 kN Hertz)
+    # at 8 us the force history is within 5e-4 of the peak force of the converged one
     assert err[-1] < 5e-4 * np.max(runs[-1].series["Q"])
 
 

@@ -1,0 +1,119 @@
+"""Checks that refuse or flag runs whose numbers the method cannot be trusted for.
+
+Every check raises :class:`wheelflat.params.ParameterError` with one line naming the parameter, its value
+and unit, and what would be accepted; warnings go through :mod:`warnings` (the CLI prints them on stderr).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import warnings
+
+from .contact import linear_stiffness, static_deflection
+from .flat import passage_time
+from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
+from .track import critical_speed
+
+#: fewest time steps per period of the wheel on the contact spring, 2 pi sqrt(Mw / k_contact)
+STEPS_PER_CONTACT_PERIOD = 100
+#: fewest time steps while the flat rolls over the rail, 2l / V
+STEPS_PER_FLAT_PASSAGE = 40
+#: a speed above this fraction of the track's critical speed is refused ...
+CRITICAL_SPEED_LIMIT = 0.7
+#: ... and one above this fraction is warned about
+CRITICAL_SPEED_WARNING = 0.5
+#: time series of one run: arrays of 8 bytes per step
+SERIES_ARRAYS = 16
+#: series may take at most this fraction of the machine's memory
+MEMORY_FRACTION = 0.5
+
+
+def chord_depth(wheel_radius: float, flat: Flat) -> float:
+    """Depth of a flat cut as a chord of length 2l into a wheel of radius R: R - sqrt(R^2 - l^2) [m].
+
+    A worn (rounded) flat of that length is shallower; none is deeper.
+    """
+    half = 0.5 * flat.length
+    return wheel_radius - math.sqrt(max(wheel_radius**2 - half**2, 0.0))
+
+
+def machine_memory() -> float:
+    """Physical memory of this machine [bytes] (inf where it cannot be read)."""
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
+        return math.inf
+
+
+def check_series_memory(n_steps: int, settings: SolverSettings) -> None:
+    """Refuse a window whose time series would not fit comfortably in memory."""
+    need = (n_steps + 1) * SERIES_ARRAYS * 8.0
+    have = MEMORY_FRACTION * machine_memory()
+    if need > have:
+        raise ParameterError(
+            f"solver.revolutions = {settings.revolutions:g} rev at dt = {settings.dt:g} s needs "
+            f"{need / 2**30:.1f} GiB of time series, more than {have / 2**30:.1f} GiB available; keep only the "
+            "metrics (metrics_only=True, CLI --metrics-only) or shorten the window"
+        )
+
+
+def check_run(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: float, settings: SolverSettings) -> None:
+    """Refuse a run whose numbers the method cannot be trusted for; raise :class:`ParameterError`.
+
+    * speed: plausible, and below ``CRITICAL_SPEED_LIMIT`` of the track's critical speed (warning above
+      ``CRITICAL_SPEED_WARNING``);
+    * flat: no deeper than a chord of its length allows on this wheel, and shorter than the wheel's
+      diameter;
+    * time step: at least ``STEPS_PER_CONTACT_PERIOD`` steps per contact period (Hertz: with its tangent
+      stiffness 1.5 kH at the static load) and ``STEPS_PER_FLAT_PASSAGE`` steps per passage of the flat.
+    """
+    if isinstance(speed, bool) or not (math.isfinite(speed) and 0.1 < speed <= 120.0):
+        hint = f"; did you give km/h? {speed:g} km/h = {speed / 3.6:.3g} m/s" if 120 < speed <= 432 else ""
+        raise ParameterError(
+            f"speed = {speed:g} m/s ({speed * 3.6:g} km/h) is outside the plausible range (0.1, 120] m/s "
+            f"= (0.36, 432] km/h (the API takes m/s, the CLI km/h){hint}"
+        )
+    v_cr = critical_speed(track)
+    if speed >= CRITICAL_SPEED_LIMIT * v_cr:
+        raise ParameterError(
+            f"speed = {speed * 3.6:g} km/h is too close to the track's critical speed {v_cr * 3.6:.0f} km/h "
+            f"(limit {CRITICAL_SPEED_LIMIT:.0%} of it): the moving-load response is near resonance"
+        )
+    if speed >= CRITICAL_SPEED_WARNING * v_cr:
+        warnings.warn(
+            f"speed = {speed * 3.6:g} km/h is above {CRITICAL_SPEED_WARNING:.0%} of the track's critical speed "
+            f"{v_cr * 3.6:.0f} km/h",
+            stacklevel=3,
+        )
+    R = wagon.wheel_radius
+    if flat.length >= 2 * R:
+        raise ParameterError(
+            f"flat.length = {flat.length * 1e3:g} mm is not shorter than the wheel's diameter {2 * R * 1e3:g} mm"
+        )
+    chord = chord_depth(R, flat)
+    if flat.depth > chord * (1 + 1e-9):
+        raise ParameterError(
+            f"flat.depth = {flat.depth * 1e3:g} mm is deeper than a flat {flat.length * 1e3:g} mm long can be on a "
+            f"wheel of radius {R * 1e3:g} mm (chord depth {chord * 1e3:.3g} mm); lengthen it or make it shallower"
+        )
+    Qo = wagon.static_load
+    kH = linear_stiffness(Qo, contact)
+    if contact.law == "hertz":
+        kH = 1.5 * Qo / static_deflection(Qo, contact.hertz_constant)
+    period = 2 * math.pi * math.sqrt(wagon.wheel_mass / kH)
+    dt_max = period / STEPS_PER_CONTACT_PERIOD
+    if flat.depth > 0:
+        dt_max = min(dt_max, passage_time(speed, flat) / STEPS_PER_FLAT_PASSAGE)
+    if settings.dt > dt_max:
+        raise ParameterError(
+            f"solver.dt = {settings.dt:g} s is too coarse: at most {dt_max:.3g} s for this contact stiffness "
+            f"({STEPS_PER_CONTACT_PERIOD} steps per {period * 1e3:.2f} ms contact period) and flat passage "
+            f"({STEPS_PER_FLAT_PASSAGE} steps per {passage_time(speed, flat) * 1e3:.2f} ms)"
+        )
+    if wagon.friction_static < wagon.friction_kinetic:
+        warnings.warn(
+            f"wagon.friction_static = {wagon.friction_static:g} is below wagon.friction_kinetic = "
+            f"{wagon.friction_kinetic:g}; stick holds while the demand is at most the larger one (NOTES item 6)",
+            stacklevel=3,
+        )

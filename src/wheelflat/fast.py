@@ -225,11 +225,11 @@ def solve_fast(
     keep_series : False keeps only the metrics (no arrays of the window's length)
     """
     check_run(wagon, track, contact, flat, speed, settings)
-    if kernel is None:
-        kernel = track_kernel(track, speed, settings)
     n = window_steps(wagon, speed, settings)
     if keep_series:
         check_series_memory(n, settings)
+    if kernel is None:
+        kernel = track_kernel(track, speed, settings)
     Qo = wagon.static_load
     kH = linear_stiffness(Qo, contact)
     hertz = contact.law == "hertz"

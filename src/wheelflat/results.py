@@ -52,17 +52,30 @@ METRICS: dict[str, tuple[str, str]] = {
 
 def _write_atomic(path: Path, write: Any) -> None:
     """Call ``write(tmp_path)`` then rename the temporary file onto ``path``."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-    os.close(fd)
+    _write_atomic_many([(path, write)])
+
+
+def _write_atomic_many(items: list[tuple[Path, Any]]) -> None:
+    """Write every file to a temporary name beside it, then rename them all into place.
+
+    An interruption before the renames leaves every old file (or none) and no temporary file.
+    """
+    temps: list[tuple[str, Path]] = []
     try:
-        write(Path(tmp))
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
+        for path, write in items:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+            os.close(fd)
+            temps.append((tmp, path))
+            write(Path(tmp))
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
+        for tmp, path in temps:
+            os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        for tmp, _ in temps:
+            Path(tmp).unlink(missing_ok=True)
         raise
 
 
@@ -165,18 +178,22 @@ class Result:
         return pd.DataFrame(cols, index=pd.Index(self.series["t"], name="t [s]"))
 
     def save(self, out_dir: str | Path, stem: str = "run") -> list[Path]:
-        """Write ``stem.nc`` (netCDF), ``stem.csv`` and ``stem.json`` (metrics + provenance) atomically.
+        """Write ``stem.nc`` (netCDF), ``stem.csv`` and ``stem.json`` (metrics + provenance), all or none.
 
         Returns the paths written.
         """
         out = Path(out_dir)
         paths = [out / f"{stem}.nc", out / f"{stem}.csv", out / f"{stem}.json"]
         ds = self.to_dataset()
-        _write_atomic(paths[0], lambda p: ds.to_netcdf(p))
         df = self.to_dataframe()
-        _write_atomic(paths[1], lambda p: df.to_csv(p, float_format="%.9g"))
         doc = {"metrics": self.metrics, "provenance": self.provenance()}
-        _write_atomic(paths[2], lambda p: p.write_text(json.dumps(doc, indent=2) + "\n"))
+        _write_atomic_many(
+            [
+                (paths[0], lambda p: ds.to_netcdf(p)),
+                (paths[1], lambda p: df.to_csv(p, float_format="%.9g")),
+                (paths[2], lambda p: p.write_text(json.dumps(doc, indent=2) + "\n")),
+            ]
+        )
         return paths
 
     def plot(self, ax: Any = None) -> Any:

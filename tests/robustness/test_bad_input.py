@@ -1,0 +1,151 @@
+"""Bad input, table-driven, through the CLI and the API: exit code 2, one line, the parameter named."""
+
+from __future__ import annotations
+
+import math
+import re
+import subprocess
+import sys
+
+import pytest
+
+import wheelflat
+from wheelflat import Contact, Flat, ParameterError, SolverSettings, Track, Wagon, presets
+from wheelflat.cli import main
+
+# (CLI arguments, text the one-line message must contain)
+CLI_CASES = [
+    # presets and choices
+    (["run", "--wagon", "esx-loded"], "esx-loded"),
+    (["run", "--track", "slab-track"], "slab-track"),
+    (["run", "--contact", "elastic"], "--contact"),
+    (["run", "--solver", "magic"], "solver"),
+    # values, units, plausibility
+    (["run", "--speed", "3300"], "speed"),
+    (["run", "--speed", "0"], "speed"),
+    (["run", "--speed", "-40"], "speed"),
+    (["run", "--speed", "nan"], "speed"),
+    (["run", "--speed", "inf"], "speed"),
+    (["run", "--speed", "fast"], "--speed"),
+    (["run", "--flat-depth", "60", "--flat-length", "0.2"], "swapped"),
+    (["run", "--flat-depth", "-0.2"], "flat.depth"),
+    (["run", "--flat-depth", "7"], "flat.depth"),
+    (["run", "--flat-length", "0"], "flat.length"),
+    (["run", "--flat-length", "500"], "flat.length"),
+    (["run", "--flat-depth", "1.2", "--flat-length", "60"], "chord depth"),
+    (["run", "--contact-stiffness", "1120e6"], "contact.stiffness"),
+    (["run", "--contact-stiffness", "0"], "contact.stiffness"),
+    # numerical validity
+    (["run", "--dt", "1e-4"], "solver.dt"),
+    (["run", "--dt", "4e-5", "--contact", "hertz"], "solver.dt"),
+    (["run", "--dt", "0"], "solver.dt"),
+    (["run", "--dt", "-1e-5"], "solver.dt"),
+    (["run", "--revolutions", "0"], "solver.revolutions"),
+    (["run", "--revolutions", "1e6"], "solver.revolutions"),
+    (["run", "--revolutions", "150", "--speed", "10", "--dt", "1e-7"], "--metrics-only"),
+    # command-line mistakes
+    (["run", "--plot"], "--out"),
+    (["run", "--metrics-only", "--out", "x"], "--metrics-only"),
+    (["run", "--no-such-flag"], "no-such-flag"),
+    (["sweep", "--out", "s.txt"], ".nc"),
+    (["sweep", "--out", "s.nc", "--speed", "10:120:-10"], "--speed"),
+    (["sweep", "--out", "s.nc", "--set", "wagon.spring=1e6"], "wagon.spring"),
+    (["sweep", "--out", "s.nc", "--set", "track.E=210e6"], "track.rail_modulus"),
+    (["sweep", "--out", "s.nc", "--flat-depth", "0.2,1.5"], "flat_depth=1.5"),
+    (["sweep", "--out", "s.nc", "--spec", "does-not-exist.toml"], "--spec"),
+    (["plot", "does-not-exist.nc"], "does-not-exist.nc"),
+]
+
+
+@pytest.mark.parametrize("args, needle", CLI_CASES, ids=[" ".join(a) for a, _ in CLI_CASES])
+def test_cli_bad_input(args, needle, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(args) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = [ln for ln in captured.err.strip().splitlines() if not ln.startswith("warning:")]
+    assert len(lines) == 1, captured.err
+    assert "Traceback" not in captured.err and needle in lines[0]
+
+
+def test_many_distinct_cases():
+    assert len(CLI_CASES) >= 30 and len({tuple(a) for a, _ in CLI_CASES}) == len(CLI_CASES)
+
+
+@pytest.mark.parametrize(
+    "make, needle",
+    [
+        (lambda t: Track(**(t | {"rail_modulus": 210e6})), re.escape("did you mean 2.1e+11 Pa")),
+        (lambda t: Track(**(t | {"rail_inertia": 3055.0})), "track.rail_inertia"),
+        (lambda t: Track(**(t | {"rail_mass": math.nan})), "track.rail_mass"),
+        (lambda t: Track(**(t | {"pad_stiffness": 119.266})), "track.pad_stiffness"),
+        (lambda t: Track(**(t | {"ballast_damping": -1.0})), "track.ballast_damping"),
+        (lambda t: Track(**(t | {"sleeper_mass": "230"})), "track.sleeper_mass"),
+    ],
+)
+def test_api_track_values(make, needle):
+    with pytest.raises(ParameterError, match=needle):
+        make(presets.track("ballasted-concrete").to_dict())
+
+
+@pytest.mark.parametrize(
+    "change, needle",
+    [
+        ({"carbody_mass": -9350.0}, "wagon.carbody_mass"),
+        ({"wheel_mass": 65_000.0}, "wagon.wheel_mass"),
+        ({"wheel_radius": 500.0}, "did you mean 0.5 m"),
+        ({"suspension_stiffness": 2.57}, "wagon.suspension_stiffness"),
+        ({"friction_kinetic": 3.3}, "wagon.friction_kinetic"),
+        ({"friction_static": True}, "wagon.friction_static"),
+        ({"gravity": 1.0}, "wagon.gravity"),
+    ],
+)
+def test_api_wagon_values(change, needle):
+    with pytest.raises(ParameterError, match=needle):
+        presets.wagon("esx-loaded").replace(**change)
+
+
+def test_api_other_groups():
+    with pytest.raises(ParameterError, match="contact.law"):
+        Contact(law="plastic")  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="did you mean"):
+        Contact(hertz_constant=11.86e7)
+    with pytest.raises(ParameterError, match="solver.wavenumbers"):
+        SolverSettings(wavenumbers=8)
+    with pytest.raises(ParameterError, match="unknown parameter"):
+        Wagon.replace(presets.wagon("esx-loaded"), spring=1.0)
+    with pytest.raises(ParameterError, match="did you give km/h"):
+        wheelflat.simulate(speed=300.0)
+    # a light rail on very soft supports: critical speed 93 m/s (336 km/h)
+    soft = presets.track("ballasted-concrete").replace(
+        rail_inertia=1e-6, rail_mass=120.0, pad_stiffness=1e6, ballast_stiffness=1e6
+    )
+    with pytest.raises(ParameterError, match="critical speed"):
+        wheelflat.simulate(track=soft, speed=70.0, flat=Flat(depth=0.0))
+    with pytest.warns(UserWarning, match="critical speed"):
+        wheelflat.simulate(track=soft, speed=50.0, flat=Flat(depth=0.0), revolutions=0.1, solver="reference")
+    with pytest.raises(ParameterError, match="metrics_only"):
+        wheelflat.simulate(solver="reference", metrics_only=True)
+
+
+def test_internal_error_hides_traceback_unless_debug(monkeypatch, capsys):
+    import wheelflat.api
+
+    def boom(**kw):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(wheelflat.api, "solve_reference", boom)
+    assert main(["run", "--solver", "reference"]) == 1
+    err = capsys.readouterr().err
+    assert "internal error: RuntimeError: boom" in err and "Traceback" not in err and "--debug" in err
+    assert main(["--debug", "run", "--solver", "reference"]) == 1
+    assert "Traceback" in capsys.readouterr().err
+
+
+def test_warnings_go_to_stderr_not_into_json():
+    proc = subprocess.run([sys.executable, "-m", "wheelflat", "run", "--json", "--revolutions", "0.6"],
+                          capture_output=True, text=True, check=True)  # fmt: skip
+    import json
+
+    json.loads(proc.stdout)  # stdout is exactly the JSON object
+    assert "warning: wagon.friction_static" in proc.stderr

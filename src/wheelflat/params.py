@@ -302,4 +302,6 @@ class SolverSettings(_Params):
         check_range("solver.revolutions", self.revolutions, "rev", 0.05, 200.0)
         check_range("solver.memory", self.memory, "s", 1e-3, 2.0)
         check_range("solver.wavenumbers", self.wavenumbers, "-", 64, 20_000)
+        if not isinstance(self.wavenumbers, int) or isinstance(self.wavenumbers, bool):
+            raise ParameterError(f"solver.wavenumbers = {self.wavenumbers!r} must be a whole number")
         check_range("solver.max_wavenumber", self.max_wavenumber, "rad/m", 20.0, 5_000.0)

@@ -128,6 +128,55 @@ def test_api_other_groups():
         wheelflat.simulate(solver="reference", metrics_only=True)
 
 
+def test_non_finite_state_stops_the_run_naming_step_and_time(monkeypatch, tmp_path, capsys):
+    import wheelflat.solver
+    from wheelflat.params import NumericalError
+
+    real = wheelflat.solver.contact_force
+    calls = {"n": 0}
+
+    def flaky(*args):
+        calls["n"] += 1
+        return math.nan if calls["n"] == 500 else real(*args)
+
+    monkeypatch.setattr(wheelflat.solver, "contact_force", flaky)
+    with pytest.raises(NumericalError, match=r"non-finite state at step 500 \(t = 0.005 s\)"):
+        wheelflat.simulate(solver="reference", revolutions=0.1)
+    calls["n"] = 0
+    assert main(["run", "--solver", "reference", "--revolutions", "0.1", "--out", str(tmp_path / "o")]) == 1
+    err = capsys.readouterr().err
+    assert "non-finite state at step 500" in err and "Traceback" not in err
+    assert not (tmp_path / "o").exists()  # nothing written
+
+
+def test_existing_results_are_kept_without_force(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert main(["run", "--revolutions", "0.3", "--out", str(out)]) == 0
+    before = (out / "run.csv").read_bytes()
+    assert main(["run", "--revolutions", "0.6", "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err and (out / "run.csv").read_bytes() == before
+    assert main(["run", "--revolutions", "0.6", "--out", str(out), "--force"]) == 0
+    assert (out / "run.csv").read_bytes() != before
+    (tmp_path / "figs").mkdir()
+    (tmp_path / "figs" / "summary.md").write_text("mine")
+    assert main(["reproduce", "--out", str(tmp_path / "figs")]) == 2
+    assert (tmp_path / "figs" / "summary.md").read_text() == "mine"
+
+
+def test_settings_types(tmp_path):
+    with pytest.raises(ParameterError, match="whole number"):
+        SolverSettings(wavenumbers=640.5)  # type: ignore[arg-type]
+    f = tmp_path / "s.toml"
+    f.write_text('[solver]\ndt = "1e-5"\n')
+    from wheelflat.sweepspec import build_spec
+
+    with pytest.raises(ParameterError, match="solver.dt = '1e-5' is not a number"):
+        build_spec(spec_file=f)
+    f.write_text("[solver]\ntimestep = 1e-5\n")
+    with pytest.raises(ParameterError, match="timestep"):
+        build_spec(spec_file=f)
+
+
 def test_internal_error_hides_traceback_unless_debug(monkeypatch, capsys):
     import wheelflat.api
 

@@ -28,8 +28,6 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import expm
-from threadpoolctl import threadpool_limits
 
 from .params import ParameterError, SolverSettings, Track
 from .track import _augmented_matrices, receptance, wavenumber_nodes
@@ -100,6 +98,8 @@ def ramp_samples(
     near : R(0 .. n_near), shape (n_near + 1,)
     triples : shape (len(centres), 3)
     """
+    from scipy.linalg import expm  # imported here: a run from the kernel cache needs no scipy.linalg
+
     k, wk = wavenumber_nodes(track, n_nodes, k_max)
     phi = expm(_augmented_matrices(track, speed, k) * dt)
     y = np.zeros((k.size, 6, 1), dtype=complex)
@@ -154,6 +154,8 @@ def fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKer
     BLAS runs single-threaded here: the matrices are small, and threads only add overhead (2.5x slower
     with two threads on a 2-core machine).
     """
+    from threadpoolctl import threadpool_limits
+
     with threadpool_limits(limits=1, user_api="blas"):
         return _fit_kernel(track, speed, settings)
 

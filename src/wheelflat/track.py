@@ -38,9 +38,6 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.polynomial.polynomial as npoly
 from numpy.typing import NDArray
-from scipy.linalg import expm
-from scipy.optimize import minimize_scalar
-from threadpoolctl import threadpool_limits
 
 from .params import Track
 
@@ -135,14 +132,15 @@ def critical_speed(track: Track) -> float:
     logk = np.linspace(np.log(1e-3), np.log(1e3), 1200)
     best = np.inf
     for branch in (0, 1):
-
-        def phase_speed(x: float, branch: int = branch) -> float:
-            return float(dispersion_branches(track, np.array([np.exp(x)]))[branch][0] / np.exp(x))
-
         c = dispersion_branches(track, np.exp(logk))[branch] / np.exp(logk)
         for i in np.nonzero((c[1:-1] < c[:-2]) & (c[1:-1] <= c[2:]))[0] + 1:
-            res = minimize_scalar(phase_speed, bounds=(logk[i - 1], logk[i + 1]), method="bounded")
-            best = min(best, float(res.fun), float(c[i]))
+            lo, hi = logk[i - 1], logk[i + 1]
+            for _ in range(3):  # zoom in on the minimum: the bracket shrinks 100-fold each time
+                x = np.linspace(lo, hi, 201)
+                cx = dispersion_branches(track, np.exp(x))[branch] / np.exp(x)
+                j = int(np.argmin(cx))
+                lo, hi = x[max(j - 1, 0)], x[min(j + 1, x.size - 1)]
+            best = min(best, float(cx[j]))
     return float(best)
 
 
@@ -208,6 +206,8 @@ def response_histories(
     S : step response [m/N]
     R : ramp response, int_0^t S [m s/N]
     """
+    from scipy.linalg import expm  # imported here: a run from the kernel cache needs no scipy.linalg
+
     k, wk = wavenumber_nodes(track, n_nodes, k_max)
     A = _augmented_matrices(track, speed, k)
     phi = expm(A * dt)  # (nk, 6, 6), exact one-step propagator
@@ -280,6 +280,8 @@ def green_function(
     n_nodes : wavenumber quadrature nodes [-]
     k_max : end of the wavenumber quadrature [rad/m]
     """
+    from threadpoolctl import threadpool_limits
+
     n = int(round(memory / dt))
     with threadpool_limits(limits=1, user_api="blas"):  # small matrices: threads only add overhead
         g, S, R = response_histories(track, speed, dt, n + 1, n_nodes, k_max)

@@ -218,6 +218,17 @@ def list_presets() -> None:
     print(f"      law = {c.law}, hertz_constant = {c.hertz_constant:g} N/m^1.5 (seed paper, Sect. 3)")
 
 
+def _internal_error(e: BaseException, debug: bool) -> int:
+    if debug:
+        traceback.print_exception(e)
+    print(
+        f"internal error: {type(e).__name__}: {e} (wheelflat {__version__}; rerun with --debug for the "
+        "traceback and please report it)",
+        file=sys.stderr,
+    )
+    return 1
+
+
 def main(argv: list[str] | None = None) -> int:
     """Console entry point; returns the exit code."""
     args = sys.argv[1:] if argv is None else list(argv)
@@ -229,8 +240,8 @@ def main(argv: list[str] | None = None) -> int:
             return rv
     except typer.Exit as e:
         return int(e.exit_code or 0)
-    except typer.Abort:
-        print("aborted", file=sys.stderr)
+    except (typer.Abort, KeyboardInterrupt):
+        print("interrupted; files being written were left as they were", file=sys.stderr)
         return 130
     except (ParameterError, UserError) as e:
         print(f"error: {e}", file=sys.stderr)
@@ -238,6 +249,11 @@ def main(argv: list[str] | None = None) -> int:
     except NumericalError as e:
         print(f"error: {e}; no results were written (try a smaller --dt)", file=sys.stderr)
         return 1
+    except OSError as e:
+        if e.filename is not None:
+            print(f"error: cannot write or read {e.filename}: {e.strerror}", file=sys.stderr)
+            return 2
+        return _internal_error(e, debug)
     except Exception as e:
         exit_code = getattr(e, "exit_code", None)
         if hasattr(e, "format_message") and isinstance(exit_code, int):
@@ -246,14 +262,7 @@ def main(argv: list[str] | None = None) -> int:
             if message:
                 print(f"error: {message}", file=sys.stderr)
             return exit_code
-        if debug:
-            traceback.print_exc()
-        print(
-            f"internal error: {type(e).__name__}: {e} (wheelflat {__version__}; rerun with --debug for the "
-            "traceback and please report it)",
-            file=sys.stderr,
-        )
-        return 1
+        return _internal_error(e, debug)
     return 0
 
 

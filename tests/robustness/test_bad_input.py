@@ -54,6 +54,8 @@ CLI_CASES = [
     (["sweep", "--out", "s.nc", "--flat-depth", "0.2,1.5"], "flat_depth=1.5"),
     (["sweep", "--out", "s.nc", "--spec", "does-not-exist.toml"], "--spec"),
     (["plot", "does-not-exist.nc"], "does-not-exist.nc"),
+    (["run", "--revolutions", "0.3", "--out", "/proc/no-such-dir"], "cannot write"),
+    (["sweep", "--out", "s.nc", "--set", "wagon.Mc=-5"], "wagon.carbody_mass = -5 kg"),
 ]
 
 

@@ -372,9 +372,14 @@ def _summary(
     lines = [
         "# wheelflat reproduction of the seed paper",
         "",
-        f"wheelflat {__version__}; {solver} solver, dt = {s.dt * 1e6:g} us, Green's function memory "
-        f"{s.memory * 1e3:g} ms, {s.wavenumbers} wavenumbers up to {s.max_wavenumber:g} rad/m; "
-        "E = 210 GPa (NOTES item 1), g = 10 m/s^2, kH from Eqs. (9)-(10) unless stated, flat 2l = 60 mm. "
+        f"wheelflat {__version__}; {solver} solver, dt = {s.dt * 1e6:g} us, track response from "
+        f"{s.wavenumbers} wavenumbers up to {s.max_wavenumber:g} rad/m, "
+        + (
+            f"Green's function memory {s.memory * 1e3:g} ms; "
+            if solver == "reference"
+            else "kept as exact near weights plus a fitted exponential tail (kernel.py); "
+        )
+        + "E = 210 GPa (NOTES item 1), g = 10 m/s^2, kH from Eqs. (9)-(10) unless stated, flat 2l = 60 mm. "
         f"Windows: two revolutions (Fig. 5: {FIG5_REVOLUTIONS}, the first rotation and a half up to the second flat). "
         "Contact force linearised (Eq. 8) unless stated.",
         "",

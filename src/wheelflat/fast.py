@@ -26,7 +26,7 @@ from .solver import window_steps
 T_Q, T_ZC, T_ZW, T_VC, T_VW, T_RAIL, T_R, T_FR, T_AC, T_AW, T_STUCK = range(11)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, nogil=True)
 def _contact(d: float, c0: float, Qo: float, hertz: bool, kH: float, CH: float) -> float:
     """Same as :func:`wheelflat.contact.contact_force`."""
     d = d + c0 * Qo
@@ -47,7 +47,7 @@ def _contact(d: float, c0: float, Qo: float, hertz: bool, kH: float, CH: float) 
     return q
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, nogil=True)
 def _march(
     n: int,
     dt: float,

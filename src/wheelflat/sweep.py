@@ -203,24 +203,24 @@ def _client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
     return Client(cluster), cluster
 
 
-def _progress(total: int, done: int, quiet: bool) -> Any:
+def _progress(quiet: bool) -> Any:
+    """A rich progress bar on stderr (cases done, rate, time left); silent when stderr is not a terminal."""
+    from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+    from rich.text import Text
 
     class Rate(TextColumn):
         def __init__(self) -> None:
             super().__init__("")
 
-        def render(self, task: Any) -> Any:
-            from rich.text import Text
-
+        def render(self, task: Any) -> Text:
             speed = task.finished_speed or task.speed
             return Text(f"{speed:,.0f} cases/s" if speed else "")
 
-    bar = Progress(
+    return Progress(
         TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), Rate(), TimeRemainingColumn(),
-        disable=quiet or not sys.stderr.isatty(), transient=False,
+        console=Console(stderr=True), disable=quiet or not sys.stderr.isatty(),
     )  # fmt: skip
-    return bar
 
 
 def run_sweep(
@@ -305,7 +305,7 @@ def _compute(
                     items = [(keys[j], *params[j]) for j in batch]
                     futures.append(client.submit(batch_task, items, s, kern, pure=False))
                     batch, steps = [], 0
-        with _progress(total, reused, quiet) as bar:
+        with _progress(quiet) as bar:
             task = bar.add_task("sweep", total=total, completed=reused)
             for fut in as_completed(futures):
                 records = fut.result()

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+from numba import njit
+
 from .params import Contact
 
 
@@ -50,10 +52,27 @@ def contact_force(
     stiffness : kH [N/m], used by the linear law
     hertz_constant : CH [N/m^1.5], used by the Hertz law
     """
+    return float(
+        solve_contact(
+            float(compression), float(compliance), float(static_load), law == "hertz", float(stiffness),
+            float(hertz_constant),
+        )
+    )  # fmt: skip
+
+
+@njit(cache=True, nogil=True)
+def solve_contact(
+    compression: float, compliance: float, static_load: float, hertz: bool, stiffness: float, hertz_constant: float
+) -> float:
+    """:func:`contact_force` with the law as a flag; compiled, so that both solvers share it.
+
+    Note: numba's cache of a caller in another module (``fast._march``) is not invalidated when this
+    function changes; the agreement tests of the two solvers would show a stale cache.
+    """
     d = compression + compliance * static_load  # compression at Q = 0
     if d <= 0.0:
         return 0.0  # Eq. (11)
-    if law == "linear":
+    if not hertz:
         return stiffness * d / (1.0 + stiffness * compliance)  # Eq. (18) solved for Q
     # Hertz: F(Q) = Q - CH (d - c Q)^1.5 is increasing and concave on [0, d/c]; Newton from the
     # uncoupled value converges monotonically.

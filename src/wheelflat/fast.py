@@ -17,34 +17,13 @@ import numpy as np
 from numba import njit
 
 from .checks import check_run, check_series_memory
-from .contact import linear_stiffness, static_deflection
+from .contact import linear_stiffness, solve_contact, static_deflection
 from .kernel import TrackKernel, track_kernel
 from .params import Contact, Flat, NumericalError, SolverSettings, Track, Wagon
 from .solver import window_steps
 
 # columns of the series array
 T_Q, T_ZC, T_ZW, T_VC, T_VW, T_RAIL, T_R, T_FR, T_AC, T_AW, T_STUCK = range(11)
-
-
-@njit(cache=True, fastmath=False, nogil=True)
-def _contact(d: float, c0: float, Qo: float, hertz: bool, kH: float, CH: float) -> float:
-    """Same as :func:`wheelflat.contact.contact_force`."""
-    d = d + c0 * Qo
-    if d <= 0.0:
-        return 0.0
-    if not hertz:
-        return kH * d / (1.0 + kH * c0)
-    q = CH * d * math.sqrt(d)
-    for _ in range(50):
-        s = max(d - c0 * q, 0.0)
-        root = math.sqrt(s)
-        f = q - CH * s * root
-        fp = 1.0 + 1.5 * CH * c0 * root
-        step = f / fp
-        q -= step
-        if abs(step) <= 1e-13 * q:
-            break
-    return q
 
 
 @njit(cache=True, fastmath=False, nogil=True)
@@ -125,7 +104,7 @@ def _march(
         vw_h = vw + 0.5 * dt * aw
         zc += dt * vc_h
         zw += dt * vw_h
-        dQ = _contact(delta_o + zw - hist - r, c0, Qo, hertz, kH, CH) - Qo  # Eq. (18)
+        dQ = solve_contact(delta_o + zw - hist - r, c0, Qo, hertz, kH, CH) - Qo  # Eq. (18)
         u = zc - zw
         # forces (vehicle.WagonModel.forces)
         broke = False

@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .params import ParameterError, SolverSettings, Track
-from .track import _augmented_matrices, receptance, wavenumber_nodes
+from .track import modal_propagator, receptance
 
 #: bump when the algorithm changes, so that old disk-cache entries are not used
 KERNEL_VERSION = 2
@@ -98,12 +98,7 @@ def ramp_samples(
     near : R(0 .. n_near), shape (n_near + 1,)
     triples : shape (len(centres), 3)
     """
-    from scipy.linalg import expm  # imported here: a run from the kernel cache needs no scipy.linalg
-
-    k, wk = wavenumber_nodes(track, n_nodes, k_max)
-    phi = expm(_augmented_matrices(track, speed, k) * dt)
-    y = np.zeros((k.size, 6, 1), dtype=complex)
-    y[:, 2, 0] = 1.0 / track.rail_mass
+    wk, phi, y = modal_propagator(track, speed, dt, n_nodes, k_max)
     first = int(centres[0]) - 1  # the propagation to the centres starts from here
     near = np.empty(n_near + 1)
     near[0] = 0.0
@@ -122,7 +117,7 @@ def ramp_samples(
         Y = np.concatenate([Y, jump @ Y], axis=2)
         jump = jump @ jump
     Y = Y[:, :, : centres.size]
-    e5 = np.zeros((k.size, 1, 6), dtype=complex)
+    e5 = np.zeros((wk.size, 1, 6), dtype=complex)
     e5[:, 0, 5] = 1.0
     rows = np.concatenate([e5, phi[:, 5:6, :], phi[:, 5:6, :] @ phi], axis=1)  # rows 5 of I, phi, phi^2
     triples = np.einsum("k,kcm->mc", wk, (rows @ Y).real) / np.pi

@@ -190,6 +190,27 @@ def _augmented_matrices(track: Track, speed: float, k: FloatArray) -> NDArray[np
     return A
 
 
+def modal_propagator(
+    track: Track, speed: float, dt: float, n_nodes: int, k_max: float
+) -> tuple[FloatArray, NDArray[np.complex128], NDArray[np.complex128]]:
+    """Quadrature weights, exact one-step propagators and impulse state of the wavenumber modes.
+
+    Returns
+    -------
+    wk : Gauss-Legendre weights of :func:`wavenumber_nodes` [rad/m]
+    phi : ``expm(A_k dt)`` of :func:`_augmented_matrices`, shape (nk, 6, 6)
+    y0 : state just after a unit impulse (rail velocity 1/m), shape (nk, 6, 1); the response at the
+        contact point is ``wk @ (rows of phi^j y0).real / pi``
+    """
+    from scipy.linalg import expm  # imported here: a run from the kernel cache needs no scipy.linalg
+
+    k, wk = wavenumber_nodes(track, n_nodes, k_max)
+    phi = expm(_augmented_matrices(track, speed, k) * dt)
+    y0 = np.zeros((k.size, 6, 1), dtype=complex)
+    y0[:, 2, 0] = 1.0 / track.rail_mass  # unit impulse: rail velocity jumps by 1/m
+    return wk, phi, y0
+
+
 def response_histories(
     track: Track, speed: float, dt: float, n_steps: int, n_nodes: int = 768, k_max: float = 300.0, block: int = 200
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -206,20 +227,15 @@ def response_histories(
     S : step response [m/N]
     R : ramp response, int_0^t S [m s/N]
     """
-    from scipy.linalg import expm  # imported here: a run from the kernel cache needs no scipy.linalg
-
-    k, wk = wavenumber_nodes(track, n_nodes, k_max)
-    A = _augmented_matrices(track, speed, k)
-    phi = expm(A * dt)  # (nk, 6, 6), exact one-step propagator
+    wk, phi, y0 = modal_propagator(track, speed, dt, n_nodes, k_max)
     # rows 0 (g), 4 (S), 5 (R) of phi^j for j = 0..block-1
-    powers = np.empty((k.size, block, 6, 6), dtype=complex)
+    powers = np.empty((wk.size, block, 6, 6), dtype=complex)
     powers[:, 0] = np.eye(6)
     for j in range(1, block):
         powers[:, j] = phi @ powers[:, j - 1]
     rows = powers[:, :, [0, 4, 5], :]  # (nk, block, 3, 6)
     jump = phi @ powers[:, block - 1]  # phi^block
-    y = np.zeros((k.size, 6), dtype=complex)
-    y[:, 2] = 1.0 / track.rail_mass  # unit impulse: rail velocity jumps by 1/m
+    y = y0[:, :, 0]
     n_blocks = -(-(n_steps + 1) // block)
     out = np.empty((n_blocks * block, 3))
     for b in range(n_blocks):

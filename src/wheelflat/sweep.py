@@ -39,13 +39,17 @@ from .solver import window_steps
 from .sweepspec import BASIC_AXES, SweepSpec, canonical_parameter
 
 #: metric key -> dataset variable name (CF style: the unit goes in the attributes)
-VARIABLE_NAMES = {key: key.rsplit("_", 1)[0] if key.endswith("_N") else key for key in METRICS}
-VARIABLE_NAMES |= {
+VARIABLE_NAMES = {
+    "contact_force_max_N": "contact_force_max",
+    "contact_force_min_N": "contact_force_min",
+    "dynamic_force_max_N": "dynamic_force_max",
+    "static_load_N": "static_load",
     "contact_stiffness_N_m": "contact_stiffness",
     "contact_loss_time_s": "contact_loss_time",
     "carbody_acceleration_max_m_s2": "carbody_acceleration_max",
-    "speed_km_h": "speed_check",
-}
+    "suspension_slipped": "suspension_slipped",
+    "stick_to_slip_transitions": "stick_to_slip_transitions",
+}  # every metric but speed_km_h, which is an axis of the study
 UNITS = {"N": "N", "N/m": "N m-1", "s": "s", "m/s^2": "m s-2", "km/h": "km h-1", "-": "1"}
 
 
@@ -333,16 +337,15 @@ def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) 
         values = np.array(spec.axes[axis], dtype=object if axis in ("wagon", "contact") else float)
         coords[dim] = (dim, values.astype(str) if values.dtype == object else values, attrs)
     data = {}
-    for key, (description, unit) in METRICS.items():
-        if key == "speed_km_h":
-            continue
+    for key, name in VARIABLE_NAMES.items():
+        description, unit = METRICS[key]
         values = np.array([done[k][key] for k in keys]).reshape(shape)
         if key == "suspension_slipped":
             values = values.astype(np.int8)
         elif key == "stick_to_slip_transitions":
             values = values.astype(np.int32)
         attrs = {"long_name": description, "units": UNITS[unit]}
-        data[VARIABLE_NAMES[key]] = (dims, values, attrs)
+        data[name] = (dims, values, attrs)
     base = {
         "track": presets.track(spec.track).to_dict(),
         "wagons": {w: presets.wagon(w).to_dict() for w in spec.axes["wagon"]},

@@ -33,7 +33,7 @@ from .params import ParameterError, SolverSettings, Track
 from .track import modal_propagator, receptance
 
 #: bump when the algorithm changes, so that old disk-cache entries are not used
-KERNEL_VERSION = 2
+KERNEL_VERSION = 3
 NEAR_STEPS = 32  # fewest exact near weights [-]
 NEAR_SPAN = 0.32e-3  # the exact near weights cover at least this [s]
 SAMPLE_INTERVAL = 0.1e-3  # spacing of the tail samples (Nyquist 5 kHz, far above the tail's content) [s]
@@ -91,7 +91,10 @@ def ramp_samples(
     The same modal integral as :func:`wheelflat.track.response_histories` (no quasi-static part), advanced
     by the exact propagator: one step at a time over the near part, then by ``phi^q`` from centre to
     centre (``centres`` equally spaced by q, the first after ``n_near``), reading three neighbouring
-    values at each with the rows of ``I, phi, phi^2``.
+    values at each with the rows of ``I, phi, phi^2``. The working memory is a few states of all the
+    modes (tens of kB), whatever the number of centres: fresh memory is slow to touch on a virtual
+    machine, and a version that held the states of every centre at once (tens of MB) took twice as long
+    on the first call in each new worker.
 
     Returns
     -------
@@ -111,17 +114,19 @@ def ramp_samples(
     if first > n_near:
         start = np.linalg.matrix_power(phi, first - n_near) @ y
     q = int(centres[1] - centres[0]) if centres.size > 1 else 1
-    # states at every centre - 1 by doubling: Y holds phi^(q m) start for m < 2^i
-    Y, jump = start, np.linalg.matrix_power(phi, q)
-    while Y.shape[2] < centres.size:
-        Y = np.concatenate([Y, jump @ Y], axis=2)
-        jump = jump @ jump
-    Y = Y[:, :, : centres.size]
+    jump = np.linalg.matrix_power(phi, q)
     e5 = np.zeros((wk.size, 1, 6), dtype=complex)
     e5[:, 0, 5] = 1.0
     rows = np.concatenate([e5, phi[:, 5:6, :], phi[:, 5:6, :] @ phi], axis=1)  # rows 5 of I, phi, phi^2
-    triples = np.einsum("k,kcm->mc", wk, (rows @ Y).real) / np.pi
-    return near, triples
+    triples = np.empty((centres.size, 3))
+    values = np.empty((wk.size, 3, 1), dtype=complex)
+    y, y_next = start.copy(), np.empty_like(start)
+    for m in range(centres.size):  # y is the state at centre m - 1
+        np.matmul(rows, y, out=values)
+        triples[m] = wk @ values[:, :, 0].real
+        np.matmul(jump, y, out=y_next)
+        y, y_next = y_next, y
+    return near, triples / np.pi
 
 
 def _pencil_basis(samples: NDArray[np.float64]) -> NDArray[np.complex128]:

@@ -4,15 +4,33 @@ The model of the seed paper ("Dynamic behaviour of a freight wagon with wheel fl
 track"): a 2-DOF quarter wagon with a stick-slip dry-friction suspension, Hertz contact with loss of
 contact, the paper's 1 - cos wheel flat, and an infinite Euler-Bernoulli rail on pad / sleeper /
 ballast through its time-domain Green's function in the frame moving with the wheel. SI units inside.
+
+The names below load on first use (PEP 562), so that the command line starts, and answers Ctrl-C,
+before numba and scipy are imported.
 """
 
 from __future__ import annotations
 
+import importlib
+from typing import TYPE_CHECKING, Any
+
 __version__ = "0.1.0"
 
-from .api import simulate  # noqa: E402
-from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon  # noqa: E402
-from .results import Result  # noqa: E402
+_EXPORTS = {
+    "Contact": "params",
+    "Flat": "params",
+    "ParameterError": "params",
+    "SolverSettings": "params",
+    "Track": "params",
+    "Wagon": "params",
+    "Result": "results",
+    "simulate": "api",
+}
+
+if TYPE_CHECKING:
+    from .api import simulate
+    from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
+    from .results import Result
 
 __all__ = [
     "Contact",
@@ -25,3 +43,9 @@ __all__ = [
     "__version__",
     "simulate",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _EXPORTS:
+        return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

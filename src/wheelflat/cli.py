@@ -6,6 +6,7 @@ Exit codes: 0 success, 2 user error (one line on stderr), 1 internal error (trac
 from __future__ import annotations
 
 import json
+import signal
 import sys
 import traceback
 import warnings
@@ -22,8 +23,30 @@ app = typer.Typer(
 )
 
 
+#: how the program's local Dask workers start: fork copies the program (wheelflat loaded, ~0.1 s), safe
+#: here because the program's process holds no threads of anyone else's; fork is unsafe on macOS
+PROGRAM_START_METHOD = "fork" if sys.platform.startswith("linux") else "spawn"
+
+
 class UserError(Exception):
     """A mistake in the command line; reported in one line, exit code 2."""
+
+
+def _as_program(ctx: typer.Context) -> bool:
+    """Whether wheelflat runs as the program (:func:`wheelflat.__main__.program`), not in-process."""
+    return bool(ctx.obj and ctx.obj.get("program"))
+
+
+def _work_done(ctx: typer.Context) -> None:
+    """A command calls this once its results are written. Run as the program, Ctrl-C is ignored from
+    then on, so that a late one neither prints a traceback from the interpreter's shutdown nor turns a
+    finished command into an interrupted one; in-process (``main([...])``) nothing changes."""
+    if _as_program(ctx):
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class Interrupted(Exception):
+    """Ctrl-C, after which the command has said what it kept (the message)."""
 
 
 def _warning_line(message: Any, category: Any, filename: Any, lineno: Any, file: Any = None, line: Any = None) -> None:
@@ -39,6 +62,7 @@ def _root(
 
 @app.command()
 def run(
+    ctx: typer.Context,
     wagon: Annotated[str, typer.Option(help="Wagon preset (see `wheelflat presets`).")] = "esx-loaded",
     track: Annotated[str, typer.Option(help="Track preset.")] = "ballasted-concrete",
     speed: Annotated[float, typer.Option(help="Running speed [km/h].")] = 120.0,
@@ -94,6 +118,7 @@ def run(
 
             save_figure(res.plot(), out / "run.png")
             files.append(str(out / "run.png"))
+    _work_done(ctx)
     if as_json:
         print(json.dumps({**res.metrics, "files": files, "parameters": res.provenance()}))
     else:
@@ -104,6 +129,7 @@ def run(
 
 @app.command()
 def reproduce(
+    ctx: typer.Context,
     out: Annotated[Path, typer.Option(help="Folder for fig4..fig8 (.png, .csv) and summary.md.")] = Path("figs"),
     workers: Annotated[
         int | None, typer.Option(help="Processes for the runs (default: 1 for fast, all CPUs for reference).")
@@ -122,10 +148,12 @@ def reproduce(
     settings = SolverSettings() if dt is None else SolverSettings(dt=dt)
     for p in make(out, settings=settings, workers=workers, solver=solver):
         print(f"wrote {p}")
+    _work_done(ctx)
 
 
 @app.command()
 def sweep(
+    ctx: typer.Context,
     out: Annotated[Path, typer.Option(help="Study file: .nc (netCDF) or .zarr.")],
     wagon: Annotated[str | None, typer.Option(help="Wagon presets, comma-separated.")] = None,
     speed: Annotated[str | None, typer.Option(help="Speeds [km/h]: list a,b,c or range start:stop:step.")] = None,
@@ -144,6 +172,10 @@ def sweep(
         str | None, typer.Option(help="Existing Dask scheduler tcp://HOST:PORT (or $DASK_SCHEDULER_ADDRESS).")
     ] = None,
     batch_size: Annotated[int | None, typer.Option(help="Cases per task (default: automatic).")] = None,
+    start_method: Annotated[
+        str | None,
+        typer.Option(help="How local workers start: fork (~0.1 s; the default on Linux), spawn or forkserver (~1 s)."),
+    ] = None,
     csv: Annotated[bool, typer.Option("--csv", help="Also write the study as CSV.")] = False,
     force: Annotated[bool, typer.Option("--force", help="Replace an existing study file.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object (counts, files) on stdout.")] = False,
@@ -161,18 +193,17 @@ def sweep(
     study = build_spec(spec_file=spec, options=options, sets=set_, track=track, settings=settings)
     try:
         report = run_sweep(
-            study, out, workers=workers, scheduler=scheduler, batch_size=batch_size, csv=csv, force=force
-        )
+            study, out, workers=workers, scheduler=scheduler, batch_size=batch_size, csv=csv, force=force,
+            start_method=start_method or (PROGRAM_START_METHOD if _as_program(ctx) else None),
+        )  # fmt: skip
     except KeyboardInterrupt:
         from .sweep import CaseStore
 
         n = len(CaseStore(out).load())
-        print(
-            f"interrupted: {n} finished cases are kept in {CaseStore(out).path}; run the same command again to "
-            "compute the rest",
-            file=sys.stderr,
-        )
-        raise typer.Exit(130) from None
+        raise Interrupted(
+            f"{n} finished cases are kept in {CaseStore(out).path}; run the same command again to compute the rest"
+        ) from None
+    _work_done(ctx)
     if as_json:
         print(json.dumps(report.to_dict()))
     else:
@@ -229,19 +260,29 @@ def _internal_error(e: BaseException, debug: bool) -> int:
     return 1
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Console entry point; returns the exit code."""
+def main(argv: list[str] | None = None, *, program: bool = False) -> int:
+    """The command line on ``argv`` (default ``sys.argv[1:]``); returns the exit code.
+
+    ``program`` says that wheelflat runs as the program (:func:`wheelflat.__main__.program`) and owns its
+    process: ``sweep`` then forks its local workers on Linux, and Ctrl-C after a command's work is done
+    is ignored. In-process callers (tests, scripts) leave it False."""
     args = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in args
     warnings.showwarning = _warning_line
+    interrupted = "interrupted; files being written were left as they were"
     try:
-        rv = app(args=args, prog_name="wheelflat", standalone_mode=False)
+        rv = app(args=args, prog_name="wheelflat", standalone_mode=False, obj={"program": program})
+        if rv == 130:  # typer turns Ctrl-C in a command into typer.Exit(130), returned here
+            print(interrupted, file=sys.stderr)
         if isinstance(rv, int) and rv:  # typer.Exit(code) comes back as the return value here
             return rv
     except typer.Exit as e:
         return int(e.exit_code or 0)
+    except Interrupted as e:
+        print(f"interrupted: {e}", file=sys.stderr)
+        return 130
     except (typer.Abort, KeyboardInterrupt):
-        print("interrupted; files being written were left as they were", file=sys.stderr)
+        print(interrupted, file=sys.stderr)
         return 130
     except (ParameterError, UserError) as e:
         print(f"error: {e}", file=sys.stderr)
@@ -267,4 +308,6 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    from .__main__ import program
+
+    program()

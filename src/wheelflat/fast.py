@@ -182,6 +182,16 @@ def _march(
     metrics[7] = -1.0
 
 
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the time loop for the argument types :func:`solve_fast` uses,
+    with a one-step march on dummy data; workers forked afterwards inherit the machine code."""
+    near = np.full(2, 1e-9)
+    poles = np.zeros(1, dtype=np.complex128)
+    metrics = np.zeros(8)
+    _march(1, 1e-5, 1.0, 0.5, 0.0, 0.01, 1e5, True, 1e9, 1e11, 1e-4, near, poles, poles.copy(),
+           1e4, 1e3, 1e6, 0.3, 0.3, 1e5, np.zeros((1, 11)), False, metrics)  # fmt: skip
+
+
 def solve_fast(
     *,
     wagon: Wagon,

@@ -3,8 +3,9 @@
 Contract
 --------
 ``run_sweep(spec, out, ...)`` runs every case of ``spec`` (:class:`wheelflat.sweepspec.SweepSpec`) with the
-fast solver (metrics only) on a Dask cluster: a LocalCluster of ``workers`` processes, or the cluster at
-``scheduler`` (``tcp://HOST:PORT``; also ``$DASK_SCHEDULER_ADDRESS``). The track kernel is one task per
+fast solver (metrics only) on a Dask cluster: a LocalCluster of ``workers`` processes (started by
+``start_method``, default ``spawn``; see :func:`local_cluster`), or the cluster at ``scheduler``
+(``tcp://HOST:PORT``; also ``$DASK_SCHEDULER_ADDRESS``). The track kernel is one task per
 distinct (track, speed), shared by the batches of cases that need it. Each finished case is appended, as
 one JSON line, to ``<out>.cases.jsonl`` as soon as its batch returns; a rerun of the same study reads that
 file and computes only the cases it lacks (a case is known by a hash of everything that defines it, so
@@ -14,6 +15,8 @@ dimension per axis, written to ``out`` (``.nc`` netCDF or ``.zarr``) with its pr
 
 from __future__ import annotations
 
+import functools
+import gc
 import hashlib
 import json
 import logging
@@ -22,6 +25,7 @@ import shutil
 import sys
 import time
 from collections import defaultdict
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -29,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from . import __version__, presets
+from ._signals import interrupts_checked, interrupts_deferred
 from .checks import check_run
 from .contact import linear_stiffness
 from .fast import solve_fast
@@ -50,6 +55,7 @@ VARIABLE_NAMES = {
     "suspension_slipped": "suspension_slipped",
     "stick_to_slip_transitions": "stick_to_slip_transitions",
 }  # every metric but speed_km_h, which is an axis of the study
+BATCHES_PER_WORKER = 16  # a worker's share of a study's time steps is cut into about this many batches
 UNITS = {"N": "N", "N/m": "N m-1", "s": "s", "m/s^2": "m s-2", "km/h": "km h-1", "-": "1"}
 
 
@@ -77,17 +83,21 @@ def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track
 
 
 def case_key(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: float, s: SolverSettings) -> str:
-    """Hash of everything that defines a case's result."""
-    doc = {
-        "v": [__version__, KERNEL_VERSION],
-        "wagon": wagon.to_dict() | {"source": ""},
-        "track": track.to_dict() | {"source": "", "name": ""},
-        "contact": contact.to_dict(),
-        "flat": flat.to_dict(),
-        "speed": float(speed).hex(),
-        "settings": s.to_dict(),
-    }
-    return hashlib.sha256(json.dumps(doc, sort_keys=True, default=str).encode()).hexdigest()[:32]
+    """Hash of everything that defines a case's result: the SHA-256 of the sorted-key JSON document
+    ``{"contact", "flat", "settings", "speed", "track", "v", "wagon"}`` (names of presets left out)."""
+    doc = (
+        f'{{"contact": {_json_of(contact, ())}, "flat": {_json_of(flat, ())}, "settings": {_json_of(s, ())}, '
+        f'"speed": {json.dumps(float(speed).hex())}, "track": {_json_of(track, ("source", "name"))}, '
+        f'"v": {json.dumps([__version__, KERNEL_VERSION])}, "wagon": {_json_of(wagon, ("source",))}}}'
+    )
+    return hashlib.sha256(doc.encode()).hexdigest()[:32]
+
+
+@functools.lru_cache(maxsize=1024)
+def _json_of(obj: Any, blank: tuple[str, ...]) -> str:
+    """``json.dumps(obj.to_dict(), sort_keys=True)`` with the fields ``blank`` emptied; the parameter
+    objects of a study repeat across its cases, so each is written once."""
+    return json.dumps(obj.to_dict() | dict.fromkeys(blank, ""), sort_keys=True, default=str)
 
 
 def kernel_task(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
@@ -178,17 +188,56 @@ class SweepReport:
                 "seconds": self.seconds, "files": self.files}  # fmt: skip
 
 
-def local_cluster(workers: int | None = None) -> Any:
-    """A LocalCluster of ``workers`` single-threaded processes (default: the CPU count), set up for sweeps."""
+START_METHODS = ("fork", "spawn", "forkserver")
+
+
+def prepare_workers() -> None:
+    """Load here what a sweep's workers need (scipy.linalg, the compiled time loop), so that workers
+    forked from this process start with it instead of each importing and loading it (about 1 s each)."""
+    import scipy.linalg  # noqa: F401  (the kernel fits)
+
+    from .fast import warm_up
+
+    warm_up()
+
+
+def local_cluster(workers: int | None = None, start_method: str = "spawn") -> Any:
+    """A LocalCluster of ``workers`` single-threaded processes (default: the CPU count), set up for sweeps.
+
+    ``start_method`` is how the worker processes are made. ``spawn`` and ``forkserver`` start fresh
+    interpreters (about 1 s, and 0.5 s to close). ``fork`` copies this process with wheelflat loaded
+    (about 0.1 s, and 0.05 s to close), but is safe only in a process that runs no threads of its own
+    beside the main one: a lock that such a thread holds at the fork (a stream being written, a logging
+    handler) stays locked for ever in the copy. The ``wheelflat`` program owns its process and forks on
+    Linux; a Python caller gets ``spawn`` unless it asks. A worker restarted later is spawned.
+    """
     import dask
     from distributed import LocalCluster
 
+    method = start_method
+    if method not in START_METHODS:
+        raise ParameterError(f"--start-method {method!r}: choose one of {', '.join(START_METHODS)}")
     n = workers or os.cpu_count() or 1
-    # distributed sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which makes the kernel fits (large
-    # temporary arrays) about twice as slow; leave glibc's default in our local workers
-    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+    if method == "fork":
+        prepare_workers()
+    config = {
+        # distributed sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which makes the kernel fits (large
+        # temporary arrays) about twice as slow; leave glibc's default in our local workers
+        "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+        "distributed.worker.multiprocessing-method": method,
+        # background work of an idle 2-worker cluster: 16 % of a core with the defaults, 3 % with these
+        # (the 20 ms event-loop tick of every server is most of it; the statistical profiler samples the
+        # running task every 10 ms)
+        "distributed.admin.tick.interval": "250ms",
+        "distributed.admin.system-monitor.interval": "2s",
+        "distributed.worker.memory.monitor-interval": "500ms",
+        "distributed.worker.profile.enabled": False,
+    }
+    # distributed's own log lines (a worker that lost its scheduler on Ctrl-C, a nanny stopped while it
+    # started) are noise here: a failed task raises in the client, and a lost worker's cases go elsewhere
+    with dask.config.set(config):
         return LocalCluster(
-            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.ERROR
+            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.CRITICAL
         )
 
 
@@ -197,13 +246,13 @@ def _describe(case: dict[str, Any]) -> str:
     return ", ".join(f"{k}={v:g}{units.get(k, '')}" if isinstance(v, float) else f"{k}={v}" for k, v in case.items())
 
 
-def _client(workers: int | None, scheduler: str | None) -> tuple[Any, Any]:
+def _client(workers: int | None, scheduler: str | None, start_method: str | None) -> tuple[Any, Any]:
     from distributed import Client
 
     address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
     if address:
         return Client(address, timeout="20s"), None
-    cluster = local_cluster(workers)
+    cluster = local_cluster(workers, start_method or "spawn")
     return Client(cluster), cluster
 
 
@@ -237,10 +286,13 @@ def run_sweep(
     csv: bool = False,
     force: bool = False,
     quiet: bool = False,
+    start_method: str | None = None,
 ) -> SweepReport:
     """Run (or finish) the study; see the module docstring for the contract."""
     t0 = time.perf_counter()
     out = Path(out)
+    if start_method is not None and start_method not in START_METHODS:
+        raise ParameterError(f"--start-method {start_method!r}: choose one of {', '.join(START_METHODS)}")
     if out.suffix not in (".nc", ".zarr"):
         raise ParameterError(f"--out {out}: the study is written as .nc (netCDF) or .zarr")
     s = spec.settings
@@ -262,26 +314,30 @@ def run_sweep(
         return SweepReport(len(cases), 0, reused, time.perf_counter() - t0, [str(out)])
     if out.exists() and not force:
         raise ParameterError(f"--out {out} exists; add --force to replace it")
-    if todo:
-        _compute(todo, keys, params, s, store, workers, scheduler, batch_size, quiet, reused, len(cases))
-        done = store.load()
-    missing = [k for k in keys if k not in done]
-    if missing:  # pragma: no cover - every future was awaited
-        raise RuntimeError(f"{len(missing)} cases have no result")
-    ds = assemble(spec, keys, done)
-    files = [str(out)]
-    write_dataset(ds, out)
-    if csv:
-        csv_path = out.with_suffix(".csv")
-        df = ds.drop_vars([v for v in ds.data_vars if ds[v].ndim == 0]).to_dataframe()
-        _write_atomic(csv_path, lambda p: df.to_csv(p, float_format="%.9g"))
-        files.append(str(csv_path))
+    with interrupts_checked() as check:
+        if todo:
+            run = {"workers": workers, "scheduler": scheduler, "start_method": start_method}
+            _compute(todo, keys, params, s, store, run, batch_size, quiet, reused, len(cases), check)
+            done = store.load()
+        missing = [k for k in keys if k not in done]
+        if missing:  # pragma: no cover - every future was awaited
+            raise RuntimeError(f"{len(missing)} cases have no result")
+        ds = assemble(spec, keys, done)
+        check()
+        files = [str(out)]
+        write_dataset(ds, out)
+        if csv:
+            csv_path = out.with_suffix(".csv")
+            df = ds.drop_vars([v for v in ds.data_vars if ds[v].ndim == 0]).to_dataframe()
+            _write_atomic(csv_path, lambda p: df.to_csv(p, float_format="%.9g"))
+            files.append(str(csv_path))
     return SweepReport(len(cases), len(todo), reused, time.perf_counter() - t0, files)
 
 
 def _compute(
     todo: list[int], keys: list[str], params: list[Any], s: SolverSettings, store: CaseStore,
-    workers: int | None, scheduler: str | None, batch_size: int | None, quiet: bool, reused: int, total: int,
+    run: dict[str, Any], batch_size: int | None, quiet: bool, reused: int, total: int,
+    check: Callable[[], None],
 ) -> None:  # fmt: skip
     from distributed import as_completed
 
@@ -290,12 +346,14 @@ def _compute(
         wagon, track, contact, flat, speed = params[i]
         groups[(track, speed)].append(i)
     cost = {i: window_steps(params[i][0], params[i][4], s) for i in todo}  # time steps of each case
-    client, cluster = _client(workers, scheduler)
+    client = cluster = None
     try:
+        with interrupts_deferred():  # a cluster interrupted half-started leaves processes and tracebacks
+            client, cluster = _client(run["workers"], run["scheduler"], run["start_method"])
         n_workers = max(len(client.scheduler_info()["workers"]), 1)
-        # batches of about 1/16 of a worker's share of the steps (at least 2e5 steps, ~15 ms), at most
-        # batch_size cases; the costliest groups (lowest speeds) go first so that the end is balanced
-        target = max(2e5, sum(cost.values()) / (16 * n_workers))
+        # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps,
+        # ~15 ms), at most batch_size cases; the costliest groups (lowest speeds) go first so that the end is balanced
+        target = max(2e5, sum(cost.values()) / (BATCHES_PER_WORKER * n_workers))
         futures = []
         for (track, speed), idx in sorted(groups.items(), key=lambda g: -sum(cost[i] for i in g[1])):
             kern = client.submit(kernel_task, track, speed, s, pure=False)
@@ -315,11 +373,17 @@ def _compute(
                 records = fut.result()
                 store.append(records)
                 bar.advance(task, len(records))
+                check()
     finally:
-        store.close()
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        with interrupts_deferred():  # a second Ctrl-C does not cut the shutdown short
+            store.close()
+            if client is not None:
+                client.close()
+            if cluster is not None:
+                cluster.close()
+            client = cluster = None
+            gc.collect()  # the Dask objects' finalisers run here, where Ctrl-C is held
+        check()
 
 
 def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) -> Any:

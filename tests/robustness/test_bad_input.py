@@ -53,6 +53,7 @@ CLI_CASES = [
     (["sweep", "--out", "s.nc", "--set", "track.E=210e6"], "track.rail_modulus"),
     (["sweep", "--out", "s.nc", "--flat-depth", "0.2,1.5"], "flat_depth=1.5"),
     (["sweep", "--out", "s.nc", "--spec", "does-not-exist.toml"], "--spec"),
+    (["sweep", "--out", "s.nc", "--start-method", "clone"], "--start-method"),
     (["plot", "does-not-exist.nc"], "does-not-exist.nc"),
     (["run", "--revolutions", "0.3", "--out", "/proc/no-such-dir"], "cannot write"),
     (["sweep", "--out", "s.nc", "--set", "wagon.Mc=-5"], "wagon.carbody_mass = -5 kg"),

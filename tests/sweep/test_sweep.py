@@ -139,7 +139,7 @@ def test_interrupt_and_resume(tmp_path):
     _wait_for_lines(store.path, 20, proc)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
+    assert proc.returncode == -signal.SIGINT, err  # ended by SIGINT after cleaning up: the shell's 130
     assert "interrupted" in err and "Traceback" not in err
     kept = len(store.load())
     total = 11 * 6 * 2
@@ -212,3 +212,60 @@ def test_plot_study(tmp_path, capsys):
     for name in ("foreign.nc", "junk.nc", "missing.nc"):
         assert main(["plot", str(tmp_path / name)]) == 2
         assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_in_process_callers_spawn_their_workers(tmp_path, monkeypatch):
+    # fork is the program's default only: a caller's process may hold threads (as pytest's does)
+    import wheelflat.sweep as sweep_module
+
+    seen = []
+    real = sweep_module.local_cluster
+
+    def spy(workers=None, start_method="spawn"):
+        seen.append(start_method)
+        return real(workers, start_method)
+
+    monkeypatch.setattr(sweep_module, "local_cluster", spy)
+    assert main(["sweep", "--out", str(tmp_path / "a.nc"), "--workers", "1", "--speed", "60"]) == 0
+    run_sweep(build_spec(options={"speed": "70"}), tmp_path / "b.nc", workers=1, quiet=True)
+    assert seen == ["spawn", "spawn"]
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork start is used on Linux only")
+def test_forked_and_spawned_workers_give_the_same_study(tmp_path):
+    # fork in the program's own process (the CLI's default on Linux); spawn in this one, which runs
+    # threads of pytest's and earlier tests' (fork is refused as a default here for that reason)
+    spec = build_spec(options=SMALL)
+    args = [a for k, v in SMALL.items() for a in (f"--{k.replace('_', '-')}", v)]
+    proc = _cli("sweep", "--out", str(tmp_path / "fork.nc"), "--workers", "2", "--start-method", "fork", *args)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err
+    b = run_sweep(spec, tmp_path / "spawn.nc", workers=2, quiet=True, start_method="spawn")
+    assert b.computed == spec.size
+    with xr.open_dataset(tmp_path / "fork.nc") as x, xr.open_dataset(tmp_path / "spawn.nc") as y:
+        xr.testing.assert_identical(x, y)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("start_method", ["fork", "spawn"])
+def test_ctrl_c_at_any_moment(tmp_path, start_method):
+    """Ctrl-C wherever it lands (loading modules, starting the cluster, mid-study, writing, shutting down):
+    ended by SIGINT (the shell's 130) after one `interrupted` line, or exit 0 if the study was already
+    written; never a traceback, and never a study file from an interrupted run. The moments are spread
+    over one run's length."""
+    if start_method == "fork" and not sys.platform.startswith("linux"):
+        pytest.skip("fork start is used on Linux only")
+    t0 = time.perf_counter()
+    proc = _cli("sweep", "--out", str(tmp_path / "full.nc"), "--workers", "2", "--start-method", start_method, *MID)
+    proc.communicate(timeout=120)
+    length = time.perf_counter() - t0
+    for i, frac in enumerate((0.03, 0.2, 0.45, 0.7, 0.95)):
+        out = tmp_path / f"s{i}.nc"
+        proc = _cli("sweep", "--out", str(out), "--workers", "2", "--start-method", start_method, *MID)
+        time.sleep(frac * length)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+        assert proc.returncode in (0, -signal.SIGINT) and "Traceback" not in err, (frac, proc.returncode, err)
+        assert out.exists() == (proc.returncode == 0), (frac, err)
+        if proc.returncode == -signal.SIGINT:
+            assert err.strip().splitlines()[-1].startswith("interrupted"), err

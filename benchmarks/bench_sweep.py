@@ -1,28 +1,47 @@
 """Benchmark of `wheelflat sweep` on a LocalCluster: overhead, scaling with workers, a 10,000-case study.
 
-    python benchmarks/bench_sweep.py            # about 3 minutes on 2 cores
-    python benchmarks/bench_sweep.py --skip-big # without the 10,000-case study
+    python benchmarks/bench_sweep.py              # about 3 minutes on 2 cores
+    python benchmarks/bench_sweep.py --skip-big   # without the 10,000-case study
+    python benchmarks/bench_sweep.py --repeats 5  # more rounds of the 1,000-case measurements
 
-Prints: the pure compute time of a 1,000-case study (its cases run one after another in this process,
-track kernels ready), the wall time of the same study on LocalClusters of 1 and 2 workers (cluster start,
-kernels and writing included), the overhead ratio wall x workers / pure compute, the speed-up of two
-workers over one, and the wall time of a 9,600-case study (60 speeds x 10 depths x 4 lengths x 2 wagons x
-2 contact laws, two revolutions each).
+A 1,000-case study (10 speeds x 10 depths x 5 lengths x 2 wagons) is timed in rounds; each round measures,
+one right after another (this machine's speed drifts by tens of per cent over minutes, so only numbers
+taken close together are compared):
+
+* ``serial``: every case and track kernel of the study run one after another in this process, nothing else
+  running. This is the "pure compute time of its cases" of the issue.
+* ``plain xN``: the same kernels and cases dealt round-robin to N plain processes (no Dask), forked from
+  this one, that run at once: what the hardware gives N fresh processes, the best any scheduler could do.
+* ``sweep xN``: :func:`run_sweep` on a fresh LocalCluster of N forked workers, as the ``wheelflat`` program
+  starts them on Linux (cluster start, kernels, every task,
+  the netCDF file and the cluster's close included). The process has imported wheelflat and xarray
+  beforehand; the imports of a fresh process are timed on their own (``wheelflat sweep`` from a shell).
+
+and prints the ratios: overhead ``sweep xN * N / serial`` (target 1.5), ``sweep xN / plain xN`` (the part of
+it that is Dask's and ours, not the hardware's or a fresh process's), and the speed-up ``sweep x1 / sweep x2``
+(target 1.7) beside the hardware's own ``plain x1 / plain x2``. Medians over the rounds close the table.
 """
 
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
+import statistics
+import subprocess
+import sys
 import tempfile
 import time
 import warnings
 from pathlib import Path
 
-from wheelflat.sweep import batch_task, case_key, case_parameters, local_cluster, run_sweep
+from wheelflat.kernel import fit_kernel
+from wheelflat.sweep import batch_task, case_key, case_parameters, run_sweep
 from wheelflat.sweepspec import build_spec
 
 warnings.filterwarnings("ignore")
+
+START = "fork" if sys.platform.startswith("linux") else "spawn"
 
 STUDY_1000 = {"speed": "10:120:12.2", "flat_depth": "0.08:0.8:0.08", "flat_length": "60:100:10",
               "wagon": "esx-loaded,esx-empty"}  # fmt: skip
@@ -30,65 +49,114 @@ STUDY_10000 = {"speed": "12:130:2", "flat_depth": "0.08:0.8:0.08", "flat_length"
                "wagon": "esx-loaded,esx-empty", "contact": "linear,hertz"}  # fmt: skip
 
 
-def pure_compute(spec) -> tuple[float, float]:
-    """Seconds to run every case of ``spec`` one after another here: (cases, their track kernels)."""
-    from wheelflat.kernel import fit_kernel
-
-    cases = spec.cases()
-    params = [case_parameters(spec, c) for c in cases]
-    t0 = time.perf_counter()
-    kernels = {key: fit_kernel(key[0], key[1], spec.settings) for key in {(p[1], p[4]) for p in params}}
-    t_kernels = time.perf_counter() - t0
+def _work(spec):
+    """(kernel keys, case items) of the study."""
+    params = [case_parameters(spec, c) for c in spec.cases()]
     items = [(case_key(*p, spec.settings), *p) for p in params]
-    batch_task(items[:2], spec.settings, kernels[(params[0][1], params[0][4])])  # compile / warm up
+    return sorted({(p[1], p[4]) for p in params}, key=lambda k: k[1]), items
+
+
+def _run_share(spec, kernel_keys, items, kernels=None) -> tuple[float, float]:
+    """Seconds for (the kernels of ``kernel_keys``, the cases ``items``) one after another."""
+    t0 = time.perf_counter()
+    fitted = {key: fit_kernel(key[0], key[1], spec.settings) for key in kernel_keys}
+    t_kernels = time.perf_counter() - t0
+    kernels = kernels or fitted
     t0 = time.perf_counter()
     for item in items:
         batch_task([item], spec.settings, kernels[(item[2], item[5])])
-    return time.perf_counter() - t0, t_kernels
+    return t_kernels, time.perf_counter() - t0
 
 
-def timed_sweep(spec, workers: int, warm: bool = False) -> float:
-    """Wall time of the study: a fresh LocalCluster each time; with ``warm`` the cluster is started and its
-    workers have imported wheelflat before the clock starts."""
-    os.environ["WHEELFLAT_CACHE_DIR"] = "off"  # kernels are part of the work
-    with tempfile.TemporaryDirectory() as d:
-        if not warm:
-            t0 = time.perf_counter()
-            report = run_sweep(spec, Path(d) / "study.nc", workers=workers, quiet=True)
-            wall = time.perf_counter() - t0
-        else:
-            with local_cluster(workers) as cluster:
-                tiny = build_spec(options={"speed": "33"}, settings={"revolutions": 0.1})
-                run_sweep(tiny, Path(d) / "warm.nc", scheduler=cluster.scheduler_address, quiet=True)
-                t0 = time.perf_counter()
-                report = run_sweep(spec, Path(d) / "study.nc", scheduler=cluster.scheduler_address, quiet=True)
-                wall = time.perf_counter() - t0
-        assert report.computed == spec.size
+def serial(spec) -> tuple[float, float]:
+    """Pure compute in this process: (kernels, cases) seconds."""
+    keys, items = _work(spec)
+    kernels = {key: fit_kernel(key[0], key[1], spec.settings) for key in keys}
+    batch_task(items[:2], spec.settings, kernels[(items[0][2], items[0][5])])  # compiled and warm
+    return _run_share(spec, keys, items, kernels)
+
+
+def _child(spec, keys, items, kernels, conn) -> None:
+    conn.send(_run_share(spec, keys, items, kernels))
+
+
+def plain(spec, n: int) -> float:
+    """Wall time of the study's kernels and cases dealt round-robin to ``n`` forked processes (no Dask).
+
+    Kernels and cases are timed as two phases (every process needs every kernel for its cases): the
+    wall time is the slowest process's kernels plus the slowest process's cases."""
+    keys, items = _work(spec)
+    kernels = {key: fit_kernel(key[0], key[1], spec.settings) for key in keys}
+    batch_task(items[:2], spec.settings, kernels[(items[0][2], items[0][5])])
+    ctx = multiprocessing.get_context("fork")
+    pipes, procs = [], []
+    for i in range(n):
+        recv, send = ctx.Pipe(duplex=False)
+        p = ctx.Process(target=_child, args=(spec, keys[i::n], items[i::n], kernels, send))
+        pipes.append(recv)
+        procs.append(p)
+    for p in procs:
+        p.start()
+    times = [r.recv() for r in pipes]
+    for p in procs:
+        p.join()
+    return max(t[0] for t in times) + max(t[1] for t in times)
+
+
+def sweep(spec, workers: int, directory: str) -> float:
+    """Wall time of ``run_sweep`` on a fresh LocalCluster of ``workers`` forked workers (as the ``wheelflat``
+    program starts them on Linux; this script runs no threads of its own), kernels computed."""
+    out = Path(directory) / f"study-{workers}-{time.monotonic_ns()}.nc"
+    t0 = time.perf_counter()
+    report = run_sweep(spec, out, workers=workers, quiet=True, start_method=START)
+    wall = time.perf_counter() - t0
+    assert report.computed == spec.size
     return wall
+
+
+def fresh_cli(study: dict[str, str], workers: int, directory: str) -> float:
+    """Wall time of ``python -m wheelflat sweep`` in a new process (interpreter start and imports included)."""
+    args = [a for k, v in study.items() for a in (f"--{k.replace('_', '-')}", v)]
+    out = Path(directory) / f"cli-{workers}.nc"
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "wheelflat", "sweep", *args, "--workers", str(workers),
+                    "--out", str(out)], check=True, capture_output=True)  # fmt: skip
+    return time.perf_counter() - t0
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--skip-big", action="store_true")
+    ap.add_argument("--skip-big", action="store_true", help="leave out the 10,000-case study")
+    ap.add_argument("--repeats", type=int, default=3, help="rounds of the 1,000-case measurements")
     args = ap.parse_args()
-    os.environ.setdefault("WHEELFLAT_CACHE_DIR", tempfile.mkdtemp(prefix="wheelflat-bench-"))
-    print(f"{os.cpu_count()} CPUs")
+    os.environ["WHEELFLAT_CACHE_DIR"] = "off"  # the track kernels are part of the work
     spec = build_spec(options=STUDY_1000)
-    cases, kernels = pure_compute(spec)
-    compute = cases + kernels
-    print(f"\n{spec.size}-case study: pure compute on one core {compute:.2f} s "
-          f"({cases:.2f} s cases + {kernels:.2f} s for their {len(spec.axes['speed'])} track kernels)")  # fmt: skip
-    for warm in (False, True):
-        walls = {n: timed_sweep(spec, n, warm) for n in (1, 2)}
-        what = "cluster started and warmed beforehand" if warm else "cluster start included"
-        print(f"  {what}:")
-        for n, wall in walls.items():
-            print(f"    {n} worker(s): {wall:.2f} s wall; wall x workers / pure compute = {wall * n / compute:.2f}")
-        print(f"    two workers vs one: {walls[1] / walls[2]:.2f} x the throughput")
-    if not args.skip_big:
-        big = build_spec(options=STUDY_10000)
-        wall = timed_sweep(big, os.cpu_count() or 1)  # cold: cluster start and kernels included
-        print(f"\n{big.size}-case study on {os.cpu_count()} workers: {wall:.1f} s wall ({big.size / wall:.0f} cases/s)")
+    print(f"{os.cpu_count()} CPUs; {spec.size}-case study, {len(spec.axes['speed'])} track kernels")
+    with tempfile.TemporaryDirectory() as d:
+        # once: the imports (xarray, netCDF) and numba's cache
+        tiny = build_spec(options={"speed": "33"}, settings={"revolutions": 0.1})
+        run_sweep(tiny, Path(d) / "w.nc", workers=1, quiet=True, start_method=START)
+        head = ("round", "serial [s]", "kernels [s]", "plain x1", "plain x2", "sweep x1", "sweep x2",
+                "x1/serial", "x2*2/serial", "x1/plain x1", "x2/plain x2", "x1/x2", "plain x1/x2")  # fmt: skip
+        print("  ".join(f"{h:>11}" for h in head))
+        rows = []
+        for r in range(args.repeats):
+            t_k, t_c = serial(spec)
+            s = t_k + t_c
+            p1, p2 = plain(spec, 1), plain(spec, 2)
+            w1, w2 = sweep(spec, 1, d), sweep(spec, 2, d)
+            row = [s, t_k, p1, p2, w1, w2, w1 / s, 2 * w2 / s, w1 / p1, w2 / p2, w1 / w2, p1 / p2]
+            rows.append(row)
+            print("  ".join([f"{r + 1:>11}"] + [f"{v:>11.2f}" for v in row]))
+        med = [statistics.median(c) for c in zip(*rows, strict=True)]
+        print("  ".join([f"{'median':>11}"] + [f"{v:>11.2f}" for v in med]))
+        print(f"\nfresh process, `python -m wheelflat sweep` ({spec.size} cases, 2 workers): "
+              f"{fresh_cli(STUDY_1000, 2, d):.2f} s wall, interpreter start and imports included")  # fmt: skip
+        if not args.skip_big:
+            big = build_spec(options=STUDY_10000)
+            wall = sweep(big, os.cpu_count() or 1, d)
+            print(f"\n{big.size}-case study on {os.cpu_count()} workers: {wall:.1f} s wall "
+                  f"({big.size / wall:.0f} cases/s), cluster start and kernels included")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -16,7 +16,6 @@ dimension per axis, written to ``out`` (``.nc`` netCDF or ``.zarr``) with its pr
 from __future__ import annotations
 
 import functools
-import gc
 import hashlib
 import json
 import logging
@@ -381,8 +380,6 @@ def _compute(
                 client.close()
             if cluster is not None:
                 cluster.close()
-            client = cluster = None
-            gc.collect()  # the Dask objects' finalisers run here, where Ctrl-C is held
         check()
 
 

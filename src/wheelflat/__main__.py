@@ -11,7 +11,7 @@ import os
 import signal
 import sys
 
-INTERRUPTED = 130  # what main() returns after Ctrl-C (128 + SIGINT, the shell's number for it)
+from ._signals import INTERRUPTED
 
 
 def _die_by_sigint() -> None:

@@ -16,6 +16,7 @@ from typing import Annotated, Any
 import typer
 
 from . import __version__, presets
+from ._signals import INTERRUPTED
 from .params import Contact, Flat, NumericalError, ParameterError, SolverSettings
 
 app = typer.Typer(
@@ -272,7 +273,7 @@ def main(argv: list[str] | None = None, *, program: bool = False) -> int:
     interrupted = "interrupted; files being written were left as they were"
     try:
         rv = app(args=args, prog_name="wheelflat", standalone_mode=False, obj={"program": program})
-        if rv == 130:  # typer turns Ctrl-C in a command into typer.Exit(130), returned here
+        if rv == INTERRUPTED:  # typer turns Ctrl-C in a command into typer.Exit(130), returned here
             print(interrupted, file=sys.stderr)
         if isinstance(rv, int) and rv:  # typer.Exit(code) comes back as the return value here
             return rv
@@ -280,10 +281,10 @@ def main(argv: list[str] | None = None, *, program: bool = False) -> int:
         return int(e.exit_code or 0)
     except Interrupted as e:
         print(f"interrupted: {e}", file=sys.stderr)
-        return 130
+        return INTERRUPTED
     except (typer.Abort, KeyboardInterrupt):
         print(interrupted, file=sys.stderr)
-        return 130
+        return INTERRUPTED
     except (ParameterError, UserError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

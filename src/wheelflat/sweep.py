@@ -200,6 +200,14 @@ def prepare_workers() -> None:
     warm_up()
 
 
+def _checked_start_method(method: str | None) -> str:
+    """``method``, or ``spawn`` for None; anything else is refused in one line."""
+    method = method or "spawn"
+    if method not in START_METHODS:
+        raise ParameterError(f"--start-method {method!r}: choose one of {', '.join(START_METHODS)}")
+    return method
+
+
 def local_cluster(workers: int | None = None, start_method: str = "spawn") -> Any:
     """A LocalCluster of ``workers`` single-threaded processes (default: the CPU count), set up for sweeps.
 
@@ -213,9 +221,7 @@ def local_cluster(workers: int | None = None, start_method: str = "spawn") -> An
     import dask
     from distributed import LocalCluster
 
-    method = start_method
-    if method not in START_METHODS:
-        raise ParameterError(f"--start-method {method!r}: choose one of {', '.join(START_METHODS)}")
+    method = _checked_start_method(start_method)
     n = workers or os.cpu_count() or 1
     if method == "fork":
         prepare_workers()
@@ -245,13 +251,13 @@ def _describe(case: dict[str, Any]) -> str:
     return ", ".join(f"{k}={v:g}{units.get(k, '')}" if isinstance(v, float) else f"{k}={v}" for k, v in case.items())
 
 
-def _client(workers: int | None, scheduler: str | None, start_method: str | None) -> tuple[Any, Any]:
+def _client(workers: int | None, scheduler: str | None, start_method: str) -> tuple[Any, Any]:
     from distributed import Client
 
     address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
     if address:
         return Client(address, timeout="20s"), None
-    cluster = local_cluster(workers, start_method or "spawn")
+    cluster = local_cluster(workers, start_method)
     return Client(cluster), cluster
 
 
@@ -290,8 +296,7 @@ def run_sweep(
     """Run (or finish) the study; see the module docstring for the contract."""
     t0 = time.perf_counter()
     out = Path(out)
-    if start_method is not None and start_method not in START_METHODS:
-        raise ParameterError(f"--start-method {start_method!r}: choose one of {', '.join(START_METHODS)}")
+    start_method = _checked_start_method(start_method)  # refused before any work
     if out.suffix not in (".nc", ".zarr"):
         raise ParameterError(f"--out {out}: the study is written as .nc (netCDF) or .zarr")
     s = spec.settings
@@ -315,8 +320,8 @@ def run_sweep(
         raise ParameterError(f"--out {out} exists; add --force to replace it")
     with interrupts_checked() as check:
         if todo:
-            run = {"workers": workers, "scheduler": scheduler, "start_method": start_method}
-            _compute(todo, keys, params, s, store, run, batch_size, quiet, reused, len(cases), check)
+            connect = functools.partial(_client, workers, scheduler, start_method)
+            _compute(todo, keys, params, s, store, connect, batch_size, quiet, reused, len(cases), check)
             done = store.load()
         missing = [k for k in keys if k not in done]
         if missing:  # pragma: no cover - every future was awaited
@@ -335,7 +340,7 @@ def run_sweep(
 
 def _compute(
     todo: list[int], keys: list[str], params: list[Any], s: SolverSettings, store: CaseStore,
-    run: dict[str, Any], batch_size: int | None, quiet: bool, reused: int, total: int,
+    connect: Callable[[], tuple[Any, Any]], batch_size: int | None, quiet: bool, reused: int, total: int,
     check: Callable[[], None],
 ) -> None:  # fmt: skip
     from distributed import as_completed
@@ -348,7 +353,7 @@ def _compute(
     client = cluster = None
     try:
         with interrupts_deferred():  # a cluster interrupted half-started leaves processes and tracebacks
-            client, cluster = _client(run["workers"], run["scheduler"], run["start_method"])
+            client, cluster = connect()
         n_workers = max(len(client.scheduler_info()["workers"]), 1)
         # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps,
         # ~15 ms), at most batch_size cases; the costliest groups (lowest speeds) go first so that the end is balanced
@@ -380,7 +385,6 @@ def _compute(
                 client.close()
             if cluster is not None:
                 cluster.close()
-        check()
 
 
 def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) -> Any:

@@ -19,7 +19,7 @@ from numba import njit
 from .checks import check_run, check_series_memory
 from .contact import linear_stiffness, solve_contact, static_deflection
 from .kernel import TrackKernel, track_kernel
-from .params import Contact, Flat, NumericalError, SolverSettings, Track, Wagon
+from .params import Contact, Flat, NumericalError, ParameterError, SolverSettings, Track, Wagon
 from .solver import window_steps
 
 # columns of the series array
@@ -219,6 +219,8 @@ def solve_fast(
         check_series_memory(n, settings)
     if kernel is None:
         kernel = track_kernel(track, speed, settings)
+    elif not (math.isclose(kernel.dt, settings.dt) and math.isclose(kernel.speed, speed)):
+        raise ParameterError(f"track kernel is for dt={kernel.dt:g} s, V={kernel.speed:g} m/s, not this run")
     Qo = wagon.static_load
     kH = linear_stiffness(Qo, contact)
     hertz = contact.law == "hertz"

@@ -106,3 +106,18 @@ def test_kernel_disk_cache_round_trip(track, tmp_path, monkeypatch):
     c = K.track_kernel(track, 25.0, s)
     assert np.array_equal(c.poles, a.poles)
     K._cached_kernel.cache_clear()
+
+
+def test_a_kernel_for_another_speed_is_refused(track):
+    # the kernel is the track's memory at one speed and time step: used at another it is silently wrong
+    from wheelflat import presets
+    from wheelflat.fast import solve_fast
+    from wheelflat.params import ParameterError
+
+    s = SolverSettings()
+    kern = K.track_kernel(track, 60 / 3.6, s)
+    args = {"wagon": presets.wagon("esx-loaded"), "track": track, "contact": Contact(), "settings": s,
+            "flat": Flat(depth=0.2e-3, length=0.06)}  # fmt: skip
+    assert solve_fast(speed=60 / 3.6, kernel=kern, keep_series=False, **args)["metrics"]
+    with pytest.raises(ParameterError, match="track kernel is for"):
+        solve_fast(speed=120 / 3.6, kernel=kern, keep_series=False, **args)

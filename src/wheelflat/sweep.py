@@ -15,6 +15,7 @@ dimension per axis, written to ``out`` (``.nc`` netCDF or ``.zarr``) with its pr
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import json
@@ -24,7 +25,7 @@ import shutil
 import sys
 import time
 from collections import defaultdict
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -54,7 +55,10 @@ VARIABLE_NAMES = {
     "suspension_slipped": "suspension_slipped",
     "stick_to_slip_transitions": "stick_to_slip_transitions",
 }  # every metric but speed_km_h, which is an axis of the study
-BATCHES_PER_WORKER = 16  # a worker's share of a study's time steps is cut into about this many batches
+# a worker's share of a study's time steps is cut into about this many batches: fewer tasks cost less Dask
+# traffic (16 gave a 1,000-case study 0.05-0.1 s more wall time on 2 workers than 4-11 did), more keep the
+# end balanced and lose less work to an interrupt
+BATCHES_PER_WORKER = 8
 UNITS = {"N": "N", "N/m": "N m-1", "s": "s", "m/s^2": "m s-2", "km/h": "km h-1", "-": "1"}
 
 
@@ -134,21 +138,22 @@ class CaseStore:
 
     def __init__(self, out: Path) -> None:
         self.path = out.with_name(out.name + ".cases.jsonl")
+        self.done: dict[str, dict[str, Any]] = {}  #: the cases read by :meth:`load` and written since
         self._file: Any = None
         self._synced = 0.0
 
     def load(self) -> dict[str, dict[str, Any]]:
-        """Finished cases by key; a torn last line (a killed writer) is skipped."""
+        """Finished cases by key, read from the file; a torn last line (a killed writer) is skipped."""
         done: dict[str, dict[str, Any]] = {}
-        if not self.path.exists():
-            return done
-        with self.path.open() as f:
-            for line in f:
-                try:
-                    rec = json.loads(line)
-                    done[rec["key"]] = rec["metrics"]
-                except (json.JSONDecodeError, KeyError, TypeError):
-                    continue
+        if self.path.exists():
+            with self.path.open() as f:
+                for line in f:
+                    try:
+                        rec = json.loads(line)
+                        done[rec["key"]] = rec["metrics"]
+                    except (json.JSONDecodeError, KeyError, TypeError):
+                        continue
+        self.done = dict(done)
         return done
 
     def append(self, records: list[tuple[str, dict[str, Any]]]) -> None:
@@ -159,6 +164,7 @@ class CaseStore:
                 self._file.write("\n")  # end a line torn by a killed writer
         for key, metrics in records:
             self._file.write(json.dumps({"key": key, "metrics": metrics}) + "\n")
+            self.done[key] = metrics
         self._file.flush()
         if time.monotonic() - self._synced > self.SYNC_INTERVAL:
             os.fsync(self._file.fileno())
@@ -240,10 +246,29 @@ def local_cluster(workers: int | None = None, start_method: str = "spawn") -> An
     }
     # distributed's own log lines (a worker that lost its scheduler on Ctrl-C, a nanny stopped while it
     # started) are noise here: a failed task raises in the client, and a lost worker's cases go elsewhere
-    with dask.config.set(config):
+    with dask.config.set(config), _quick_worker_start():
         return LocalCluster(
             n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.CRITICAL
         )
+
+
+@contextlib.contextmanager
+def _quick_worker_start(interval: float = 0.002) -> Iterator[None]:
+    """While a LocalCluster starts, its nannies look for their new worker's "started" message every
+    ``interval`` [s] instead of distributed's 0.05 s (``WorkerProcess._init_msg_interval``): a forked
+    worker is up in 20-40 ms, and the 50 ms poll made a 2-worker cluster start take 0.11 s instead of
+    0.07 s (medians of 8). Workers that a nanny restarts later keep distributed's default."""
+    from distributed.nanny import WorkerProcess
+
+    old = getattr(WorkerProcess, "_init_msg_interval", None)
+    if not isinstance(old, float):  # another distributed: leave it as it is
+        yield
+        return
+    WorkerProcess._init_msg_interval = interval
+    try:
+        yield
+    finally:
+        WorkerProcess._init_msg_interval = old
 
 
 def _describe(case: dict[str, Any]) -> str:
@@ -258,7 +283,9 @@ def _client(workers: int | None, scheduler: str | None, start_method: str) -> tu
     if address:
         return Client(address, timeout="20s"), None
     cluster = local_cluster(workers, start_method)
-    return Client(cluster), cluster
+    # results come straight from the local workers, not relayed by the scheduler (which shares this
+    # process and its cores with the client); a remote cluster's workers may not be reachable from here
+    return Client(cluster, direct_to_workers=True), cluster
 
 
 def _progress(quiet: bool) -> Any:
@@ -322,7 +349,7 @@ def run_sweep(
         if todo:
             connect = functools.partial(_client, workers, scheduler, start_method)
             _compute(todo, keys, params, s, store, connect, batch_size, quiet, reused, len(cases), check)
-            done = store.load()
+            done = store.done
         missing = [k for k in keys if k not in done]
         if missing:  # pragma: no cover - every future was awaited
             raise RuntimeError(f"{len(missing)} cases have no result")

@@ -25,7 +25,7 @@ import shutil
 import sys
 import time
 from collections import defaultdict
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -382,22 +382,19 @@ def _compute(
         with interrupts_deferred():  # a cluster interrupted half-started leaves processes and tracebacks
             client, cluster = connect()
         n_workers = max(len(client.scheduler_info()["workers"]), 1)
-        # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps,
-        # ~15 ms), at most batch_size cases; the costliest groups (lowest speeds) go first so that the end is balanced
+        # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps, ~15 ms)
         target = max(2e5, sum(cost.values()) / (BATCHES_PER_WORKER * n_workers))
-        futures = []
-        for (track, speed), idx in sorted(groups.items(), key=lambda g: -sum(cost[i] for i in g[1])):
-            kern = client.submit(kernel_task, track, speed, s, pure=False)
-            batch: list[int] = []
-            steps = 0
-            for n, i in enumerate(idx):
-                batch.append(i)
-                steps += cost[i]
-                full = len(batch) == batch_size if batch_size else steps >= target
-                if full or n == len(idx) - 1:
-                    items = [(keys[j], *params[j]) for j in batch]
-                    futures.append(client.submit(batch_task, items, s, kern, pure=False))
-                    batch, steps = [], 0
+        plan = plan_batches(groups, cost, target, batch_size)
+        # every kernel is asked for first, in the order the batches need them: kernels need nothing, and
+        # the end of the study is then its smallest batches, not a kernel and the batches that wait for it
+        kernels: dict[Any, Any] = {}
+        for g, _ in plan:
+            if g not in kernels:
+                kernels[g] = client.submit(kernel_task, *g, s, pure=False)
+        futures = [
+            client.submit(batch_task, [(keys[j], *params[j]) for j in batch], s, kernels[g], pure=False)
+            for g, batch in plan
+        ]
         with _progress(quiet) as bar:
             task = bar.add_task("sweep", total=total, completed=reused)
             for fut in as_completed(futures):
@@ -412,6 +409,31 @@ def _compute(
                 client.close()
             if cluster is not None:
                 cluster.close()
+
+
+def plan_batches(
+    groups: Mapping[Any, list[int]], cost: Mapping[int, float], target: float, batch_size: int | None = None
+) -> list[tuple[Any, list[int]]]:
+    """Cut each group of cases (one track kernel each) into batches, longest first.
+
+    A group is cut into batches of nearly equal numbers of cases: as many as its cost (time steps) holds
+    ``target`` rounded (at least one), or, when ``batch_size`` is given, the fewest with at most
+    ``batch_size`` cases each. Batches come back as ``(group, cases)``, sorted by cost, largest
+    first (stable: equal costs keep the order of ``groups``), so that workers taking them in that order
+    end together (longest-processing-time-first scheduling).
+    """
+    planned: list[tuple[float, Any, list[int]]] = []
+    for g, idx in groups.items():
+        if batch_size:
+            parts = -(-len(idx) // batch_size)
+        else:
+            parts = max(1, round(sum(cost[i] for i in idx) / target))
+        parts = min(parts, len(idx))
+        for k in range(parts):
+            batch = idx[k * len(idx) // parts : (k + 1) * len(idx) // parts]
+            planned.append((sum(cost[i] for i in batch), g, batch))
+    planned.sort(key=lambda p: -p[0])
+    return [(g, batch) for _, g, batch in planned]
 
 
 def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) -> Any:

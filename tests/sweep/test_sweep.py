@@ -17,7 +17,7 @@ import xarray as xr
 import wheelflat
 from wheelflat.cli import main
 from wheelflat.params import Flat, ParameterError
-from wheelflat.sweep import CaseStore, run_sweep
+from wheelflat.sweep import CaseStore, plan_batches, run_sweep
 from wheelflat.sweepspec import build_spec, parse_values
 
 SMALL = {"wagon": "esx-loaded,esx-empty", "speed": "40,120", "flat_depth": "0.2,0.6"}
@@ -132,6 +132,27 @@ def _wait_for_lines(path: Path, n: int, proc: subprocess.Popen, timeout: float =
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("batch_size", [None, 3])
+def test_batch_plan_covers_every_case_once_longest_first(batch_size):
+    """Batches partition each kernel group; the plan is longest-first; sizes follow the target or batch_size."""
+    rng = np.random.default_rng(4)
+    groups = {("track", v): list(range(100 * g, 100 * g + n)) for g, (v, n) in enumerate([(3, 17), (9, 40), (27, 1)])}
+    cost = {i: 1e5 / v * rng.uniform(0.9, 1.1) for (_, v), idx in groups.items() for i in idx}
+    plan = plan_batches(groups, cost, target=2e5, batch_size=batch_size)
+    assert sorted(i for _, b in plan for i in b) == sorted(cost)  # every case once
+    assert all(set(b) <= set(groups[g]) for g, b in plan)  # one kernel per batch
+    costs = [sum(cost[i] for i in b) for _, b in plan]
+    assert costs == sorted(costs, reverse=True)
+    for g, idx in groups.items():
+        sizes = [len(b) for h, b in plan if h == g]
+        assert max(sizes) - min(sizes) <= 1  # nearly equal parts, no tiny remainder
+        if batch_size:
+            assert len(sizes) == -(-len(idx) // batch_size)
+        else:  # round(group cost / target) parts, at least one: 17 cases of ~3.3e4 steps -> 3
+            assert len(sizes) == max(1, round(sum(cost[i] for i in idx) / 2e5))
+    assert [len([b for h, b in plan if h == g]) for g in groups] == ([6, 14, 1] if batch_size else [3, 2, 1])
+
+
 def test_interrupt_and_resume(tmp_path):
     out = tmp_path / "s.nc"
     proc = _cli("sweep", "--out", str(out), "--workers", "2", "--batch-size", "2", *MID)

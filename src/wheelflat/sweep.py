@@ -288,8 +288,27 @@ def _client(workers: int | None, scheduler: str | None, start_method: str) -> tu
     return Client(cluster, direct_to_workers=True), cluster
 
 
+class _NoProgress:
+    """The part of rich's Progress that a sweep uses, doing nothing (no bar: rich is not even imported,
+    which saves a fresh process about 0.2 s)."""
+
+    def __enter__(self) -> _NoProgress:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+    def add_task(self, description: str, total: int, completed: int) -> int:
+        return 0
+
+    def advance(self, task: int, advance: int) -> None:
+        return None
+
+
 def _progress(quiet: bool) -> Any:
     """A rich progress bar on stderr (cases done, rate, time left); silent when stderr is not a terminal."""
+    if quiet or not sys.stderr.isatty():
+        return _NoProgress()
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
     from rich.text import Text
@@ -304,7 +323,7 @@ def _progress(quiet: bool) -> Any:
 
     return Progress(
         TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), Rate(), TimeRemainingColumn(),
-        console=Console(stderr=True), disable=quiet or not sys.stderr.isatty(),
+        console=Console(stderr=True),
     )  # fmt: skip
 
 

@@ -21,6 +21,7 @@ from wheelflat.sweep import CaseStore, plan_batches, run_sweep
 from wheelflat.sweepspec import build_spec, parse_values
 
 SMALL = {"wagon": "esx-loaded,esx-empty", "speed": "40,120", "flat_depth": "0.2,0.6"}
+SMALL_ARGS = ["--wagon", "esx-loaded,esx-empty", "--speed", "40,120", "--flat-depth", "0.2,0.6"]
 
 
 def test_ranges_and_lists():
@@ -177,6 +178,33 @@ def test_interrupt_and_resume(tmp_path):
     xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
     a.close()
     b.close()
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="needs a pseudo-terminal")
+def test_progress_bar_on_a_terminal_only(tmp_path):
+    """Issue 4 item 5: cases done, rate and time left on a terminal; nothing on a pipe."""
+    import pty
+
+    args = [sys.executable, "-m", "wheelflat", "sweep", "--workers", "1", "--batch-size", "2", *SMALL_ARGS]
+    piped = subprocess.run([*args, "--out", str(tmp_path / "p.nc")], capture_output=True, text=True, timeout=120)
+    assert piped.returncode == 0, piped.stderr
+    assert "cases/s" not in piped.stderr and "8/8" not in piped.stderr
+    main_fd, tty_fd = pty.openpty()
+    proc = subprocess.Popen([*args, "--out", str(tmp_path / "t.nc")], stdout=subprocess.PIPE, stderr=tty_fd)
+    os.close(tty_fd)
+    seen = b""
+    while True:
+        try:
+            chunk = os.read(main_fd, 4096)
+        except OSError:  # the terminal closed with the process
+            break
+        if not chunk:
+            break
+        seen += chunk
+    os.close(main_fd)
+    assert proc.wait(timeout=120) == 0
+    text = seen.decode(errors="replace")
+    assert "8/8" in text and "cases/s" in text and "0:00:00" in text, text  # done/total, rate, time left
 
 
 @pytest.mark.slow

@@ -56,7 +56,7 @@ VARIABLE_NAMES = {
     "stick_to_slip_transitions": "stick_to_slip_transitions",
 }  # every metric but speed_km_h, which is an axis of the study
 # a worker's share of a study's time steps is cut into about this many batches: fewer tasks cost less Dask
-# traffic (16 gave a 1,000-case study 0.05-0.1 s more wall time on 2 workers than 4-11 did), more keep the
+# traffic (16 gave a 1,000-case study about 0.1 s more wall time on 2 workers than 4-11 did), more keep the
 # end balanced and lose less work to an interrupt
 BATCHES_PER_WORKER = 8
 UNITS = {"N": "N", "N/m": "N m-1", "s": "s", "m/s^2": "m s-2", "km/h": "km h-1", "-": "1"}
@@ -404,8 +404,9 @@ def _compute(
         # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps, ~15 ms)
         target = max(2e5, sum(cost.values()) / (BATCHES_PER_WORKER * n_workers))
         plan = plan_batches(groups, cost, target, batch_size)
-        # every kernel is asked for first, in the order the batches need them: kernels need nothing, and
-        # the end of the study is then its smallest batches, not a kernel and the batches that wait for it
+        # the kernels are submitted first, in the order the batches need them (Dask holds tasks that need
+        # nothing in its queue and hands one to a worker with a free thread, so kernels and ready batches
+        # interleave); the batches follow longest first, so the study ends on its smallest ones
         kernels: dict[Any, Any] = {}
         for g, _ in plan:
             if g not in kernels:

@@ -406,15 +406,17 @@ def _compute(
         plan = plan_batches(groups, cost, target, batch_size)
         # the kernels are submitted first, in the order the batches need them (Dask holds tasks that need
         # nothing in its queue and hands one to a worker with a free thread, so kernels and ready batches
-        # interleave); the batches follow longest first, so the study ends on its smallest ones
-        kernels: dict[Any, Any] = {}
-        for g, _ in plan:
-            if g not in kernels:
-                kernels[g] = client.submit(kernel_task, *g, s, pure=False)
-        futures = [
-            client.submit(batch_task, [(keys[j], *params[j]) for j in batch], s, kernels[g], pure=False)
-            for g, batch in plan
-        ]
+        # interleave); the batches follow longest first, so the study ends on its smallest ones. One
+        # client.map each, whose tasks Dask ranks in list order: a submit per task costs the scheduler,
+        # which shares this process, a graph update each (this process used 0.38 s of CPU during a
+        # 1,000-case sweep on 2 workers with 30 submits, 0.31 s with two maps; medians of 16 rounds)
+        needed = list(dict.fromkeys(g for g, _ in plan))
+        tracks, speeds = [g[0] for g in needed], [g[1] for g in needed]
+        kernels = dict(zip(needed, client.map(kernel_task, tracks, speeds, [s] * len(needed), pure=False), strict=True))
+        futures = client.map(
+            batch_task, [[(keys[j], *params[j]) for j in batch] for _, batch in plan], [s] * len(plan),
+            [kernels[g] for g, _ in plan], pure=False,
+        )  # fmt: skip
         with _progress(quiet) as bar:
             task = bar.add_task("sweep", total=total, completed=reused)
             for fut in as_completed(futures):

@@ -19,7 +19,10 @@ taken close together are compared):
 
 and prints the ratios: overhead ``sweep xN * N / serial`` (target 1.5), ``sweep xN / plain xN`` (the part of
 it that is Dask's and ours, not the hardware's or a fresh process's), and the speed-up ``sweep x1 / sweep x2``
-(target 1.7) beside the hardware's own ``plain x1 / plain x2``. Medians over the rounds close the table.
+(target 1.7) beside the hardware's own ``plain x1 / plain x2``; and ``cpu x2/ser``, the CPU seconds that
+every process of the 2-worker sweep used (client, scheduler and nannies in this one, the workers) over those
+of the serial run: the overhead in core-seconds spent, waits (for a message, for the end of the slowest
+worker) left out. Medians over the rounds close the table.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from __future__ import annotations
 import argparse
 import multiprocessing
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -68,12 +72,20 @@ def _run_share(spec, kernel_keys, items, kernels=None) -> tuple[float, float]:
     return t_kernels, time.perf_counter() - t0
 
 
-def serial(spec) -> tuple[float, float]:
-    """Pure compute in this process: (kernels, cases) seconds."""
+def serial(spec) -> tuple[float, float, float]:
+    """Pure compute in this process: (kernels, cases) seconds, and the CPU seconds of both."""
     keys, items = _work(spec)
     kernels = {key: fit_kernel(key[0], key[1], spec.settings) for key in keys}
     batch_task(items[:2], spec.settings, kernels[(items[0][2], items[0][5])])  # compiled and warm
-    return _run_share(spec, keys, items, kernels)
+    c0 = time.process_time()
+    t_kernels, t_cases = _run_share(spec, keys, items, kernels)
+    return t_kernels, t_cases, time.process_time() - c0
+
+
+def _cpu_all() -> float:
+    """CPU seconds (user + system) of this process and of its children that have ended."""
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
 
 
 def _child(spec, keys, items, kernels, conn) -> None:
@@ -103,15 +115,16 @@ def plain(spec, n: int) -> float:
     return max(t[0] for t in times) + max(t[1] for t in times)
 
 
-def sweep(spec, workers: int, directory: str) -> float:
+def sweep(spec, workers: int, directory: str) -> tuple[float, float]:
     """Wall time of ``run_sweep`` on a fresh LocalCluster of ``workers`` forked workers (as the ``wheelflat``
-    program starts them on Linux; this script runs no threads of its own), kernels computed."""
+    program starts them on Linux; this script runs no threads of its own), kernels computed; and the CPU
+    seconds of every process of it (this one: client, scheduler, nannies; the workers, ended and reaped)."""
     out = Path(directory) / f"study-{workers}-{time.monotonic_ns()}.nc"
-    t0 = time.perf_counter()
+    c0, t0 = _cpu_all(), time.perf_counter()
     report = run_sweep(spec, out, workers=workers, quiet=True, start_method=START)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, _cpu_all() - c0
     assert report.computed == spec.size
-    return wall
+    return wall, cpu
 
 
 def fresh_cli(study: dict[str, str], workers: int, directory: str) -> float:
@@ -137,15 +150,16 @@ def main() -> None:
         tiny = build_spec(options={"speed": "33"}, settings={"revolutions": 0.1})
         run_sweep(tiny, Path(d) / "w.nc", workers=1, quiet=True, start_method=START)
         head = ("round", "serial [s]", "kernels [s]", "plain x1", "plain x2", "sweep x1", "sweep x2",
-                "x1/serial", "x2*2/serial", "x1/plain x1", "x2/plain x2", "x1/x2", "plain x1/x2")  # fmt: skip
+                "x1/serial", "x2*2/serial", "x1/plain x1", "x2/plain x2", "x1/x2", "plain x1/x2",
+                "cpu x2/ser")  # fmt: skip
         print("  ".join(f"{h:>11}" for h in head))
         rows = []
         for r in range(args.repeats):
-            t_k, t_c = serial(spec)
+            t_k, t_c, s_cpu = serial(spec)
             s = t_k + t_c
             p1, p2 = plain(spec, 1), plain(spec, 2)
-            w1, w2 = sweep(spec, 1, d), sweep(spec, 2, d)
-            row = [s, t_k, p1, p2, w1, w2, w1 / s, 2 * w2 / s, w1 / p1, w2 / p2, w1 / w2, p1 / p2]
+            (w1, _), (w2, w2_cpu) = sweep(spec, 1, d), sweep(spec, 2, d)
+            row = [s, t_k, p1, p2, w1, w2, w1 / s, 2 * w2 / s, w1 / p1, w2 / p2, w1 / w2, p1 / p2, w2_cpu / s_cpu]
             rows.append(row)
             print("  ".join([f"{r + 1:>11}"] + [f"{v:>11.2f}" for v in row]))
         med = [statistics.median(c) for c in zip(*rows, strict=True)]
@@ -154,7 +168,7 @@ def main() -> None:
               f"{fresh_cli(STUDY_1000, 2, d):.2f} s wall, interpreter start and imports included")  # fmt: skip
         if not args.skip_big:
             big = build_spec(options=STUDY_10000)
-            wall = sweep(big, os.cpu_count() or 1, d)
+            wall, _ = sweep(big, os.cpu_count() or 1, d)
             print(f"\n{big.size}-case study on {os.cpu_count()} workers: {wall:.1f} s wall "
                   f"({big.size / wall:.0f} cases/s), cluster start and kernels included")  # fmt: skip
 

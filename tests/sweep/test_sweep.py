@@ -132,7 +132,6 @@ def _wait_for_lines(path: Path, n: int, proc: subprocess.Popen, timeout: float =
     raise AssertionError("sweep made no progress")
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("batch_size", [None, 3])
 def test_batch_plan_covers_every_case_once_longest_first(batch_size):
     """Batches partition each kernel group; the plan is longest-first; sizes follow the target or batch_size."""
@@ -154,6 +153,7 @@ def test_batch_plan_covers_every_case_once_longest_first(batch_size):
     assert [len([b for h, b in plan if h == g]) for g in groups] == ([6, 14, 1] if batch_size else [3, 2, 1])
 
 
+@pytest.mark.slow
 def test_interrupt_and_resume(tmp_path):
     out = tmp_path / "s.nc"
     proc = _cli("sweep", "--out", str(out), "--workers", "2", "--batch-size", "2", *MID)
@@ -180,6 +180,7 @@ def test_interrupt_and_resume(tmp_path):
     b.close()
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(sys.platform == "win32", reason="needs a pseudo-terminal")
 def test_progress_bar_on_a_terminal_only(tmp_path):
     """Issue 4 item 5: cases done, rate and time left on a terminal; nothing on a pipe."""

@@ -28,7 +28,7 @@ from collections import defaultdict
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -70,9 +70,9 @@ def dimension_name(axis: str) -> str:
 def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track, Contact, Flat, float]:
     """The model parameters (SI) of one case: presets, then the case's ``--set`` values."""
     groups: dict[str, Any] = {
-        "wagon": presets.wagon(case["wagon"]),
-        "track": presets.track(spec.track),
-        "contact": Contact(law=case["contact"]),
+        "wagon": _preset("wagon", case["wagon"]),
+        "track": _preset("track", spec.track),
+        "contact": _preset("contact", case["contact"]),
     }
     changes: dict[str, dict[str, float]] = defaultdict(dict)
     for name, value in case.items():
@@ -83,6 +83,15 @@ def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track
         groups[group] = groups[group].replace(**ch)
     flat = Flat(depth=case["flat_depth"] * 1e-3, length=case["flat_length"] * 1e-3)
     return groups["wagon"], groups["track"], groups["contact"], flat, case["speed"] / 3.6
+
+
+@functools.lru_cache(maxsize=64)
+def _preset(group: str, name: str) -> Wagon | Track | Contact:
+    """One (immutable) object per preset for all the cases of a study: built once, and pickled once per
+    batch instead of once per case."""
+    if group == "contact":
+        return Contact(law=cast(Any, name))  # checked by Contact itself
+    return presets.wagon(name) if group == "wagon" else presets.track(name)
 
 
 def case_key(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: float, s: SolverSettings) -> str:

@@ -80,8 +80,8 @@ def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track
             group, fld = canonical_parameter(name).split(".")
             changes[group][fld] = value
     for group, ch in changes.items():
-        groups[group] = groups[group].replace(**ch)
-    flat = Flat(depth=case["flat_depth"] * 1e-3, length=case["flat_length"] * 1e-3)
+        groups[group] = _shared(groups[group].replace(**ch))
+    flat = _shared(Flat(depth=case["flat_depth"] * 1e-3, length=case["flat_length"] * 1e-3))
     return groups["wagon"], groups["track"], groups["contact"], flat, case["speed"] / 3.6
 
 
@@ -92,6 +92,13 @@ def _preset(group: str, name: str) -> Wagon | Track | Contact:
     if group == "contact":
         return Contact(law=cast(Any, name))  # checked by Contact itself
     return presets.wagon(name) if group == "wagon" else presets.track(name)
+
+
+@functools.lru_cache(maxsize=4096)
+def _shared(obj: Any) -> Any:
+    """The first object seen that equals ``obj`` (frozen parameters): equal parameters of a study's cases
+    become one object, as :func:`_preset` does for presets."""
+    return obj
 
 
 def case_key(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: float, s: SolverSettings) -> str:

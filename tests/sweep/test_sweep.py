@@ -17,7 +17,7 @@ import xarray as xr
 import wheelflat
 from wheelflat.cli import main
 from wheelflat.params import Flat, ParameterError
-from wheelflat.sweep import CaseStore, plan_batches, run_sweep
+from wheelflat.sweep import CaseStore, case_parameters, plan_batches, run_sweep
 from wheelflat.sweepspec import build_spec, parse_values
 
 SMALL = {"wagon": "esx-loaded,esx-empty", "speed": "40,120", "flat_depth": "0.2,0.6"}
@@ -31,6 +31,20 @@ def test_ranges_and_lists():
     spec = build_spec(options=SMALL, sets=["wagon.k=2.0e6,2.57e6"])
     assert spec.shape == (2, 2, 2, 1, 1, 2) and spec.size == 16
     assert list(spec.axes)[-1] == "wagon.suspension_stiffness"
+
+
+def test_cases_share_their_preset_objects():
+    """Cases with equal parameters hold the very same (frozen) objects, so that a batch pickles each once;
+    a --set value makes a changed copy, shared by the cases that have it."""
+    spec = build_spec(options=SMALL, sets=["wagon.k=2.0e6,2.57e6"])
+    params = [case_parameters(spec, c) for c in spec.cases()]
+    loaded = [p for p, c in zip(params, spec.cases(), strict=True) if c["wagon"] == "esx-loaded"]
+    assert all(p[1] is params[0][1] for p in params)  # one track object
+    assert all(p[2] is params[0][2] for p in params)  # one contact object
+    assert {p[0].suspension_stiffness for p in loaded} == {2.0e6, 2.57e6}
+    for k in (2.0e6, 2.57e6):  # --set: one changed copy per value
+        assert len({id(p[0]) for p in loaded if p[0].suspension_stiffness == k}) == 1
+    assert len({id(p[3]) for p in params}) == len({p[3] for p in params}) == 2  # the 2 flat depths
 
 
 @pytest.mark.parametrize(

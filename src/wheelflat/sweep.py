@@ -28,7 +28,7 @@ from collections import defaultdict
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
@@ -72,7 +72,7 @@ def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track
     groups: dict[str, Any] = {
         "wagon": _preset("wagon", case["wagon"]),
         "track": _preset("track", spec.track),
-        "contact": _preset("contact", case["contact"]),
+        "contact": _shared(Contact(law=case["contact"])),
     }
     changes: dict[str, dict[str, float]] = defaultdict(dict)
     for name, value in case.items():
@@ -86,18 +86,16 @@ def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track
 
 
 @functools.lru_cache(maxsize=64)
-def _preset(group: str, name: str) -> Wagon | Track | Contact:
-    """One (immutable) object per preset for all the cases of a study: built once, and pickled once per
-    batch instead of once per case."""
-    if group == "contact":
-        return Contact(law=cast(Any, name))  # checked by Contact itself
+def _preset(group: str, name: str) -> Wagon | Track:
+    """One (immutable) object per wagon or track preset for all the cases of a study: built once, and
+    pickled once per batch instead of once per case."""
     return presets.wagon(name) if group == "wagon" else presets.track(name)
 
 
 @functools.lru_cache(maxsize=4096)
 def _shared(obj: Any) -> Any:
     """The first object seen that equals ``obj`` (frozen parameters): equal parameters of a study's cases
-    become one object, as :func:`_preset` does for presets."""
+    become one object, as :func:`_preset` makes of the presets."""
     return obj
 
 

@@ -39,13 +39,14 @@ import time
 import warnings
 from pathlib import Path
 
+from wheelflat.cli import PROGRAM_START_METHOD
 from wheelflat.kernel import fit_kernel
 from wheelflat.sweep import batch_task, case_key, case_parameters, run_sweep
 from wheelflat.sweepspec import build_spec
 
 warnings.filterwarnings("ignore")
 
-START = "fork" if sys.platform.startswith("linux") else "spawn"
+START = PROGRAM_START_METHOD  # the workers start as the `wheelflat` program starts them
 
 STUDY_1000 = {"speed": "10:120:12.2", "flat_depth": "0.08:0.8:0.08", "flat_length": "60:100:10",
               "wagon": "esx-loaded,esx-empty"}  # fmt: skip
@@ -60,12 +61,21 @@ def _work(spec):
     return sorted({(p[1], p[4]) for p in params}, key=lambda k: k[1]), items
 
 
-def _run_share(spec, kernel_keys, items, kernels=None) -> tuple[float, float]:
-    """Seconds for (the kernels of ``kernel_keys``, the cases ``items``) one after another."""
+def _prepared(spec):
+    """(kernel keys, case items, the kernels fitted), with the time loop compiled and warm."""
+    keys, items = _work(spec)
+    kernels = {key: fit_kernel(key[0], key[1], spec.settings) for key in keys}
+    batch_task(items[:2], spec.settings, kernels[(items[0][2], items[0][5])])
+    return keys, items, kernels
+
+
+def _run_share(spec, kernel_keys, items, kernels) -> tuple[float, float]:
+    """Seconds for (fitting the kernels of ``kernel_keys`` again, the cases ``items`` with ``kernels``) one
+    after another."""
     t0 = time.perf_counter()
-    fitted = {key: fit_kernel(key[0], key[1], spec.settings) for key in kernel_keys}
+    for key in kernel_keys:
+        fit_kernel(key[0], key[1], spec.settings)
     t_kernels = time.perf_counter() - t0
-    kernels = kernels or fitted
     t0 = time.perf_counter()
     for item in items:
         batch_task([item], spec.settings, kernels[(item[2], item[5])])
@@ -74,9 +84,7 @@ def _run_share(spec, kernel_keys, items, kernels=None) -> tuple[float, float]:
 
 def serial(spec) -> tuple[float, float, float]:
     """Pure compute in this process: (kernels, cases) seconds, and the CPU seconds of both."""
-    keys, items = _work(spec)
-    kernels = {key: fit_kernel(key[0], key[1], spec.settings) for key in keys}
-    batch_task(items[:2], spec.settings, kernels[(items[0][2], items[0][5])])  # compiled and warm
+    keys, items, kernels = _prepared(spec)
     c0 = time.process_time()
     t_kernels, t_cases = _run_share(spec, keys, items, kernels)
     return t_kernels, t_cases, time.process_time() - c0
@@ -97,9 +105,7 @@ def plain(spec, n: int) -> float:
 
     Kernels and cases are timed as two phases (every process needs every kernel for its cases): the
     wall time is the slowest process's kernels plus the slowest process's cases."""
-    keys, items = _work(spec)
-    kernels = {key: fit_kernel(key[0], key[1], spec.settings) for key in keys}
-    batch_task(items[:2], spec.settings, kernels[(items[0][2], items[0][5])])
+    keys, items, kernels = _prepared(spec)
     ctx = multiprocessing.get_context("fork")
     pipes, procs = [], []
     for i in range(n):

@@ -21,7 +21,7 @@ from wheelflat.sweep import CaseStore, case_parameters, plan_batches, run_sweep
 from wheelflat.sweepspec import build_spec, parse_values
 
 SMALL = {"wagon": "esx-loaded,esx-empty", "speed": "40,120", "flat_depth": "0.2,0.6"}
-SMALL_ARGS = ["--wagon", "esx-loaded,esx-empty", "--speed", "40,120", "--flat-depth", "0.2,0.6"]
+SMALL_ARGS = [a for k, v in SMALL.items() for a in (f"--{k.replace('_', '-')}", v)]  # SMALL as CLI options
 
 
 def test_ranges_and_lists():
@@ -300,8 +300,7 @@ def test_forked_and_spawned_workers_give_the_same_study(tmp_path):
     # fork in the program's own process (the CLI's default on Linux); spawn in this one, which runs
     # threads of pytest's and earlier tests' (fork is refused as a default here for that reason)
     spec = build_spec(options=SMALL)
-    args = [a for k, v in SMALL.items() for a in (f"--{k.replace('_', '-')}", v)]
-    proc = _cli("sweep", "--out", str(tmp_path / "fork.nc"), "--workers", "2", "--start-method", "fork", *args)
+    proc = _cli("sweep", "--out", str(tmp_path / "fork.nc"), "--workers", "2", "--start-method", "fork", *SMALL_ARGS)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 0, err
     b = run_sweep(spec, tmp_path / "spawn.nc", workers=2, quiet=True, start_method="spawn")

@@ -13,9 +13,10 @@ taken close together are compared):
 * ``plain xN``: the same kernels and cases dealt round-robin to N plain processes (no Dask), forked from
   this one, that run at once: what the hardware gives N fresh processes, the best any scheduler could do.
 * ``sweep xN``: :func:`run_sweep` on a fresh LocalCluster of N forked workers, as the ``wheelflat`` program
-  starts them on Linux (cluster start, kernels, every task,
-  the netCDF file and the cluster's close included). The process has imported wheelflat and xarray
-  beforehand; the imports of a fresh process are timed on their own (``wheelflat sweep`` from a shell).
+  starts them on Linux (cluster start, kernels, every task, the netCDF file and the cluster's close
+  included). The process has imported wheelflat and xarray beforehand, and runs BLAS single-threaded
+  as the program does; the imports of a fresh process are timed on their own (``wheelflat sweep``
+  from a shell).
 
 and prints the ratios: overhead ``sweep xN * N / serial`` (target 1.5), ``sweep xN / plain xN`` (the part of
 it that is Dask's and ours, not the hardware's or a fresh process's), and the speed-up ``sweep x1 / sweep x2``
@@ -39,10 +40,14 @@ import time
 import warnings
 from pathlib import Path
 
-from wheelflat.cli import PROGRAM_START_METHOD
-from wheelflat.kernel import fit_kernel
-from wheelflat.sweep import batch_task, case_key, case_parameters, run_sweep
-from wheelflat.sweepspec import build_spec
+from wheelflat.__main__ import program_environment
+
+program_environment()  # BLAS as the `wheelflat` program runs it; before numpy loads
+
+from wheelflat.cli import PROGRAM_START_METHOD  # noqa: E402
+from wheelflat.kernel import fit_kernel  # noqa: E402
+from wheelflat.sweep import batch_task, case_key, case_parameters, run_sweep  # noqa: E402
+from wheelflat.sweepspec import build_spec  # noqa: E402
 
 warnings.filterwarnings("ignore")
 

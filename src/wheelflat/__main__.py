@@ -29,8 +29,28 @@ def _unraisable(info: "sys.UnraisableHookArgs") -> None:
         sys.__unraisablehook__(info)
 
 
+#: BLAS thread counts of the program, the values Dask gives the workers it spawns
+#: (``distributed.nanny.pre-spawn-environ``); a value the user has set is kept.
+SINGLE_THREADED_BLAS = {"OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
+def program_environment() -> None:
+    """Run BLAS single-threaded in this process; to be called before numpy loads.
+
+    wheelflat's matrices are small (the track kernel fits run single-threaded anyway, see
+    :func:`wheelflat.kernel.fit_kernel`). The reason is the sweep's workers, which the program forks on
+    Linux: they inherit numpy's BLAS as it is, not Dask's environment, and an OpenBLAS that started
+    with more than one thread starts its threads again in each forked worker at the first thread
+    setting, where they spin for some 0.1 s. That cost each worker 0.05-0.07 s of CPU and made its
+    first kernel fit take 0.14-0.17 s instead of 0.08-0.09 s (2-core machine).
+    """
+    for name, value in SINGLE_THREADED_BLAS.items():
+        os.environ.setdefault(name, value)
+
+
 def program() -> None:
     """Run :func:`wheelflat.cli.main` on ``sys.argv`` as the program, and exit with its code."""
+    program_environment()
     sys.unraisablehook = _unraisable
     try:
         from .cli import main

@@ -25,6 +25,7 @@ import json
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -154,10 +155,18 @@ def fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKer
     BLAS runs single-threaded here: the matrices are small, and threads only add overhead (2.5x slower
     with two threads on a 2-core machine).
     """
-    from threadpoolctl import threadpool_limits
-
-    with threadpool_limits(limits=1, user_api="blas"):
+    with _blas().limit(limits=1):
         return _fit_kernel(track, speed, settings)
+
+
+@functools.cache
+def _blas() -> Any:
+    """The BLAS libraries of numpy and scipy.linalg (threadpoolctl), found once per process: the search
+    of the loaded libraries took 2-9 ms, on fits of about 65 ms. A process forked later keeps them."""
+    import scipy.linalg  # noqa: F401  (its own BLAS, which expm uses)
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController().select(user_api="blas")
 
 
 def _fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:

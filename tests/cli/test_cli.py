@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
 import pytest
 import xarray as xr
 
+from wheelflat.__main__ import SINGLE_THREADED_BLAS
 from wheelflat.cli import main
 
 KEYS = {
@@ -111,6 +113,39 @@ def test_console_script_exit_code_and_no_traceback():
     )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "unknown wagon preset 'nope'" in proc.stderr
+
+
+_BLAS_AT_EXIT = """
+import atexit, os, sys
+
+def report():
+    import scipy.linalg  # its own BLAS too
+    from threadpoolctl import threadpool_info
+
+    blas = [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+    print("blas threads", max(blas), "OPENBLAS_NUM_THREADS", os.environ.get("OPENBLAS_NUM_THREADS"))
+
+atexit.register(report)
+sys.argv = ["wheelflat", "presets"]
+"""
+
+
+def _blas_at_exit(code: str, **env: str) -> str:
+    clean = {k: v for k, v in os.environ.items() if k not in SINGLE_THREADED_BLAS}
+    proc = subprocess.run([sys.executable, "-c", _BLAS_AT_EXIT + code], env=clean | env, capture_output=True,
+                          text=True, check=False)  # fmt: skip
+    return proc.stdout.strip().splitlines()[-1]
+
+
+def test_program_runs_blas_single_threaded():
+    """The program sets BLAS to one thread before numpy loads, as Dask does in the workers it spawns (its
+    sweep's workers are forked on Linux and keep the program's BLAS); a user's own setting is kept."""
+    plain = _blas_at_exit("import numpy")
+    if plain.startswith("blas threads 1 "):
+        pytest.skip("one CPU: numpy's BLAS starts single-threaded anyway, so the test could not fail")
+    program = "from wheelflat.__main__ import program\nprogram()"
+    assert _blas_at_exit(program) == "blas threads 1 OPENBLAS_NUM_THREADS 1"
+    assert _blas_at_exit(program, OPENBLAS_NUM_THREADS="2").endswith("OPENBLAS_NUM_THREADS 2")
 
 
 def test_presets_lists_values_and_sources(capsys):

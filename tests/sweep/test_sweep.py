@@ -295,6 +295,34 @@ def test_in_process_callers_spawn_their_workers(tmp_path, monkeypatch):
     assert seen == ["spawn", "spawn"]
 
 
+def test_heap_frozen_while_the_sweep_runs_and_handed_back(tmp_path, monkeypatch):
+    """Python's collector leaves the process's objects alone while a sweep runs (workers forked then
+    inherit them frozen), and has them back after it, also after a sweep that failed."""
+    import gc
+
+    import wheelflat.sweep as sweep_module
+
+    frozen = []
+    real = sweep_module.local_cluster
+
+    def spy(workers=None, start_method="spawn"):
+        frozen.append(gc.get_freeze_count())
+        return real(workers, start_method)
+
+    def broken(workers=None, start_method="spawn"):
+        raise RuntimeError("no cluster")
+
+    assert gc.get_freeze_count() == 0
+    monkeypatch.setattr(sweep_module, "local_cluster", spy)
+    run_sweep(build_spec(options={"speed": "70"}), tmp_path / "a.nc", workers=1, quiet=True)
+    assert frozen[0] > 10_000  # the modules loaded here, at the least
+    assert gc.get_freeze_count() == 0
+    monkeypatch.setattr(sweep_module, "local_cluster", broken)
+    with pytest.raises(RuntimeError, match="no cluster"):
+        run_sweep(build_spec(options={"speed": "80"}), tmp_path / "b.nc", workers=1, quiet=True)
+    assert gc.get_freeze_count() == 0
+
+
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork start is used on Linux only")
 def test_forked_and_spawned_workers_give_the_same_study(tmp_path):
     # fork in the program's own process (the CLI's default on Linux); spawn in this one, which runs

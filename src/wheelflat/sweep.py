@@ -4,7 +4,7 @@ Contract
 --------
 ``run_sweep(spec, out, ...)`` runs every case of ``spec`` (:class:`wheelflat.sweepspec.SweepSpec`) with the
 fast solver (metrics only) on a Dask cluster: a LocalCluster of ``workers`` processes (started by
-``start_method``, default ``spawn``; see :func:`local_cluster`), or the cluster at ``scheduler``
+``start_method``, default ``spawn``; see :func:`wheelflat.cluster.local_cluster`), or the cluster at ``scheduler``
 (``tcp://HOST:PORT``; also ``$DASK_SCHEDULER_ADDRESS``). The track kernel is one task per
 distinct (track, speed), shared by the batches of cases that need it. Each finished case is appended, as
 one JSON line, to ``<out>.cases.jsonl`` as soon as its batch returns; a rerun of the same study reads that
@@ -15,18 +15,15 @@ dimension per axis, written to ``out`` (``.nc`` netCDF or ``.zarr``) with its pr
 
 from __future__ import annotations
 
-import contextlib
 import functools
-import gc
 import hashlib
 import json
-import logging
 import os
 import shutil
 import sys
 import time
 from collections import defaultdict
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -36,6 +33,7 @@ import numpy as np
 from . import __version__, presets
 from ._signals import interrupts_checked, interrupts_deferred
 from .checks import check_run
+from .cluster import checked_start_method, connect, heap_frozen, import_in_background
 from .contact import linear_stiffness
 from .fast import solve_fast
 from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
@@ -208,99 +206,9 @@ class SweepReport:
                 "seconds": self.seconds, "files": self.files}  # fmt: skip
 
 
-START_METHODS = ("fork", "spawn", "forkserver")
-
-
-def prepare_workers() -> None:
-    """Load here what a sweep's workers need (scipy.linalg, the compiled time loop), so that workers
-    forked from this process start with it instead of each importing and loading it (about 1 s each)."""
-    import scipy.linalg  # noqa: F401  (the kernel fits)
-
-    from .fast import warm_up
-
-    warm_up()
-
-
-def _checked_start_method(method: str | None) -> str:
-    """``method``, or ``spawn`` for None; anything else is refused in one line."""
-    method = method or "spawn"
-    if method not in START_METHODS:
-        raise ParameterError(f"--start-method {method!r}: choose one of {', '.join(START_METHODS)}")
-    return method
-
-
-def local_cluster(workers: int | None = None, start_method: str = "spawn") -> Any:
-    """A LocalCluster of ``workers`` single-threaded processes (default: the CPU count), set up for sweeps.
-
-    ``start_method`` is how the worker processes are made. ``spawn`` and ``forkserver`` start fresh
-    interpreters (about 1 s, and 0.5 s to close). ``fork`` copies this process with wheelflat loaded
-    (about 0.1 s, and 0.05 s to close), but is safe only in a process that runs no threads of its own
-    beside the main one: a lock that such a thread holds at the fork (a stream being written, a logging
-    handler) stays locked for ever in the copy. The ``wheelflat`` program owns its process and forks on
-    Linux; a Python caller gets ``spawn`` unless it asks. A worker restarted later is spawned.
-    """
-    import dask
-    from distributed import LocalCluster
-
-    method = _checked_start_method(start_method)
-    n = workers or os.cpu_count() or 1
-    if method == "fork":
-        prepare_workers()
-    config = {
-        # distributed sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which makes the kernel fits (large
-        # temporary arrays) about twice as slow; leave glibc's default in our local workers
-        "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
-        "distributed.worker.multiprocessing-method": method,
-        # background work of an idle 2-worker cluster: 16 % of a core with the defaults, 3 % with these
-        # (the 20 ms event-loop tick of every server is most of it; the statistical profiler samples the
-        # running task every 10 ms)
-        "distributed.admin.tick.interval": "250ms",
-        "distributed.admin.system-monitor.interval": "2s",
-        "distributed.worker.memory.monitor-interval": "500ms",
-        "distributed.worker.profile.enabled": False,
-    }
-    # distributed's own log lines (a worker that lost its scheduler on Ctrl-C, a nanny stopped while it
-    # started) are noise here: a failed task raises in the client, and a lost worker's cases go elsewhere
-    with dask.config.set(config), _quick_worker_start():
-        return LocalCluster(
-            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.CRITICAL
-        )
-
-
-@contextlib.contextmanager
-def _quick_worker_start(interval: float = 0.002) -> Iterator[None]:
-    """While a LocalCluster starts, its nannies look for their new worker's "started" message every
-    ``interval`` [s] instead of distributed's 0.05 s (``WorkerProcess._init_msg_interval``): a forked
-    worker is up in 20-40 ms, and the 50 ms poll made a 2-worker cluster start take 0.11 s instead of
-    0.07 s (medians of 8). Workers that a nanny restarts later keep distributed's default."""
-    from distributed.nanny import WorkerProcess
-
-    old = getattr(WorkerProcess, "_init_msg_interval", None)
-    if not isinstance(old, float):  # another distributed: leave it as it is
-        yield
-        return
-    WorkerProcess._init_msg_interval = interval
-    try:
-        yield
-    finally:
-        WorkerProcess._init_msg_interval = old
-
-
 def _describe(case: dict[str, Any]) -> str:
     units = {"speed": " km/h", "flat_depth": " mm", "flat_length": " mm"}
     return ", ".join(f"{k}={v:g}{units.get(k, '')}" if isinstance(v, float) else f"{k}={v}" for k, v in case.items())
-
-
-def _client(workers: int | None, scheduler: str | None, start_method: str) -> tuple[Any, Any]:
-    from distributed import Client
-
-    address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
-    if address:
-        return Client(address, timeout="20s"), None
-    cluster = local_cluster(workers, start_method)
-    # results come straight from the local workers, not relayed by the scheduler (which shares this
-    # process and its cores with the client); a remote cluster's workers may not be reachable from here
-    return Client(cluster, direct_to_workers=True), cluster
 
 
 class _NoProgress:
@@ -357,7 +265,7 @@ def run_sweep(
     """Run (or finish) the study; see the module docstring for the contract."""
     t0 = time.perf_counter()
     out = Path(out)
-    start_method = _checked_start_method(start_method)  # refused before any work
+    start_method = checked_start_method(start_method)  # refused before any work
     if out.suffix not in (".nc", ".zarr"):
         raise ParameterError(f"--out {out}: the study is written as .nc (netCDF) or .zarr")
     s = spec.settings
@@ -379,10 +287,10 @@ def run_sweep(
         return SweepReport(len(cases), 0, reused, time.perf_counter() - t0, [str(out)])
     if out.exists() and not force:
         raise ParameterError(f"--out {out} exists; add --force to replace it")
-    with interrupts_checked() as check, _heap_frozen():
+    with interrupts_checked() as check, heap_frozen():
         if todo:
-            connect = functools.partial(_client, workers, scheduler, start_method)
-            _compute(todo, keys, params, s, store, connect, batch_size, quiet, reused, len(cases), check)
+            open_client = functools.partial(connect, workers, scheduler, start_method)
+            _compute(todo, keys, params, s, store, open_client, batch_size, quiet, reused, len(cases), check)
             done = store.done
         missing = [k for k in keys if k not in done]
         if missing:  # pragma: no cover - every future was awaited
@@ -399,31 +307,9 @@ def run_sweep(
     return SweepReport(len(cases), len(todo), reused, time.perf_counter() - t0, files)
 
 
-@contextlib.contextmanager
-def _heap_frozen() -> Iterator[None]:
-    """Python's garbage collector leaves the objects of this process alone while the sweep runs
-    (``gc.freeze``, handed back by ``gc.unfreeze`` at the end), as Python's documentation advises for
-    processes that fork without exec.
-
-    The workers that a LocalCluster forks inherit the frozen objects, so their collections never walk
-    (nor copy, page by page) the modules and data of this process. Without it, the first 1,000-case
-    sweep of a process had a full collection of 0.14-0.23 s here and one of 0.14-0.16 s in each
-    worker, all in the first half second; with it, none over 5 ms (2-core machine). Where something
-    else has frozen objects already, the freeze is left to it.
-    """
-    if gc.get_freeze_count():
-        yield
-        return
-    gc.freeze()
-    try:
-        yield
-    finally:
-        gc.unfreeze()
-
-
 def _compute(
     todo: list[int], keys: list[str], params: list[Any], s: SolverSettings, store: CaseStore,
-    connect: Callable[[], tuple[Any, Any]], batch_size: int | None, quiet: bool, reused: int, total: int,
+    open_client: Callable[[], tuple[Any, Any]], batch_size: int | None, quiet: bool, reused: int, total: int,
     check: Callable[[], None],
 ) -> None:  # fmt: skip
     from distributed import as_completed
@@ -433,10 +319,10 @@ def _compute(
         wagon, track, contact, flat, speed = params[i]
         groups[(track, speed)].append(i)
     cost = {i: window_steps(params[i][0], params[i][4], s) for i in todo}  # time steps of each case
-    client = cluster = None
+    client = cluster = loading = None
     try:
         with interrupts_deferred():  # a cluster interrupted half-started leaves processes and tracebacks
-            client, cluster = connect()
+            client, cluster = open_client()
         n_workers = max(len(client.scheduler_info()["workers"]), 1)
         # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps, ~15 ms)
         target = max(2e5, sum(cost.values()) / (BATCHES_PER_WORKER * n_workers))
@@ -456,6 +342,7 @@ def _compute(
         )  # fmt: skip
         with _progress(quiet) as bar:
             task = bar.add_task("sweep", total=total, completed=reused)
+            loading = import_in_background(ASSEMBLY_MODULES)  # the workers are forked by now
             for fut in as_completed(futures):
                 records = fut.result()
                 store.append(records)
@@ -468,6 +355,13 @@ def _compute(
                 client.close()
             if cluster is not None:
                 cluster.close()
+            if loading is not None:  # no thread of ours outlives the sweep (a later fork would copy it)
+                loading.join()
+
+
+#: what only the assembly of the study needs: xarray, and dask.array, which xarray loads at its first
+#: Dataset where dask is installed (about 0.4 s each in a fresh process)
+ASSEMBLY_MODULES = ("xarray", "dask.array")
 
 
 def plan_batches(

@@ -280,16 +280,16 @@ def test_plot_study(tmp_path, capsys):
 
 def test_in_process_callers_spawn_their_workers(tmp_path, monkeypatch):
     # fork is the program's default only: a caller's process may hold threads (as pytest's does)
-    import wheelflat.sweep as sweep_module
+    import wheelflat.cluster as cluster_module
 
     seen = []
-    real = sweep_module.local_cluster
+    real = cluster_module.local_cluster
 
     def spy(workers=None, start_method="spawn"):
         seen.append(start_method)
         return real(workers, start_method)
 
-    monkeypatch.setattr(sweep_module, "local_cluster", spy)
+    monkeypatch.setattr(cluster_module, "local_cluster", spy)
     assert main(["sweep", "--out", str(tmp_path / "a.nc"), "--workers", "1", "--speed", "60"]) == 0
     run_sweep(build_spec(options={"speed": "70"}), tmp_path / "b.nc", workers=1, quiet=True)
     assert seen == ["spawn", "spawn"]
@@ -300,10 +300,10 @@ def test_heap_frozen_while_the_sweep_runs_and_handed_back(tmp_path, monkeypatch)
     inherit them frozen), and has them back after it, also after a sweep that failed."""
     import gc
 
-    import wheelflat.sweep as sweep_module
+    import wheelflat.cluster as cluster_module
 
     frozen = []
-    real = sweep_module.local_cluster
+    real = cluster_module.local_cluster
 
     def spy(workers=None, start_method="spawn"):
         frozen.append(gc.get_freeze_count())
@@ -313,14 +313,33 @@ def test_heap_frozen_while_the_sweep_runs_and_handed_back(tmp_path, monkeypatch)
         raise RuntimeError("no cluster")
 
     assert gc.get_freeze_count() == 0
-    monkeypatch.setattr(sweep_module, "local_cluster", spy)
+    monkeypatch.setattr(cluster_module, "local_cluster", spy)
     run_sweep(build_spec(options={"speed": "70"}), tmp_path / "a.nc", workers=1, quiet=True)
     assert frozen[0] > 10_000  # the modules loaded here, at the least
     assert gc.get_freeze_count() == 0
-    monkeypatch.setattr(sweep_module, "local_cluster", broken)
+    monkeypatch.setattr(cluster_module, "local_cluster", broken)
     with pytest.raises(RuntimeError, match="no cluster"):
         run_sweep(build_spec(options={"speed": "80"}), tmp_path / "b.nc", workers=1, quiet=True)
     assert gc.get_freeze_count() == 0
+
+
+def test_background_import_loads_what_is_missing_and_defers_errors(tmp_path, monkeypatch):
+    """The assembly's modules load in a thread while the workers compute; nothing starts where they are
+    loaded already, and a module that fails there raises where it is used, with its own error."""
+    from wheelflat.cluster import import_in_background
+
+    (tmp_path / "wf_probe_ok.py").write_text("VALUE = 42\n")
+    (tmp_path / "wf_probe_bad.py").write_text("raise ImportError('probe is broken')\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    for name in ("wf_probe_ok", "wf_probe_bad"):
+        monkeypatch.delitem(sys.modules, name, raising=False)
+    thread = import_in_background(("wf_probe_ok", "wf_probe_bad"))
+    assert thread is not None
+    thread.join(timeout=30)
+    assert sys.modules["wf_probe_ok"].VALUE == 42 and "wf_probe_bad" not in sys.modules
+    with pytest.raises(ImportError, match="probe is broken"):
+        import wf_probe_bad  # noqa: F401
+    assert import_in_background(("wf_probe_ok", "json")) is None
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork start is used on Linux only")

@@ -195,6 +195,34 @@ def test_interrupt_and_resume(tmp_path):
 
 
 @pytest.mark.slow
+def test_killed_client_loses_no_finished_case(tmp_path):
+    """Issue 4 item 4, a killed client: SIGKILL of the program mid-sweep keeps every case it had stored
+    (a line torn by the kill is skipped), its workers end by themselves, and the same command then
+    computes only the rest."""
+    import psutil
+
+    out = tmp_path / "s.nc"
+    proc = _cli("sweep", "--out", str(out), "--workers", "2", "--batch-size", "2", *MID)
+    store = CaseStore(out)
+    _wait_for_lines(store.path, 20, proc)
+    children = psutil.Process(proc.pid).children(recursive=True)
+    proc.kill()
+    proc.communicate(timeout=60)
+    _, alive = psutil.wait_procs(children, timeout=60)
+    assert not alive, f"processes left running after the client was killed: {alive}"
+    kept = len(store.load())
+    total = 11 * 6 * 2
+    assert 20 <= kept < total and not out.exists()
+    proc = _cli("sweep", "--out", str(out), "--workers", "2", "--json", *MID)
+    stdout, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err
+    report = json.loads(stdout)
+    assert report["computed"] == total - kept and report["reused"] == kept
+    with xr.open_dataset(out) as ds:
+        assert int(ds["contact_force_max"].isnull().sum()) == 0 and ds["contact_force_max"].size == total
+
+
+@pytest.mark.slow
 @pytest.mark.skipif(sys.platform == "win32", reason="needs a pseudo-terminal")
 def test_progress_bar_on_a_terminal_only(tmp_path):
     """Issue 4 item 5: cases done, rate and time left on a terminal; nothing on a pipe."""

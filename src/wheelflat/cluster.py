@@ -50,7 +50,9 @@ def local_cluster(workers: int | None = None, start_method: str = "spawn") -> An
     (about 0.1 s, and 0.05 s to close), but is safe only in a process that runs no threads of its own
     beside the main one: a lock that such a thread holds at the fork (a stream being written, a logging
     handler) stays locked for ever in the copy. The ``wheelflat`` program owns its process and forks on
-    Linux; a Python caller gets ``spawn`` unless it asks. A worker restarted later is spawned.
+    Linux; a Python caller gets ``spawn`` unless it asks. A worker restarted later is spawned. Forked
+    workers keep this process's BLAS: where it started multi-threaded, each restarts its threads
+    (see :func:`wheelflat.__main__.program_environment`, which the program calls first).
     """
     import dask
     from distributed import LocalCluster

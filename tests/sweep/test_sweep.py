@@ -167,16 +167,16 @@ def test_batch_plan_covers_every_case_once_longest_first(batch_size):
     assert [len([b for h, b in plan if h == g]) for g in groups] == ([6, 14, 1] if batch_size else [3, 2, 1])
 
 
-@pytest.mark.slow
-def test_interrupt_and_resume(tmp_path):
-    out = tmp_path / "s.nc"
+def _mid_sweep_started(out: Path) -> tuple[subprocess.Popen, CaseStore]:
+    """The program sweeping the MID study into ``out``, once 20 cases are stored."""
     proc = _cli("sweep", "--out", str(out), "--workers", "2", "--batch-size", "2", *MID)
     store = CaseStore(out)
     _wait_for_lines(store.path, 20, proc)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == -signal.SIGINT, err  # ended by SIGINT after cleaning up: the shell's 130
-    assert "interrupted" in err and "Traceback" not in err
+    return proc, store
+
+
+def _rerun_computes_only_the_rest(out: Path, store: CaseStore) -> None:
+    """After a stopped MID sweep: some cases kept, no study file; the same command computes the rest."""
     kept = len(store.load())
     total = 11 * 6 * 2
     assert 20 <= kept < total and not out.exists()
@@ -185,6 +185,17 @@ def test_interrupt_and_resume(tmp_path):
     assert proc.returncode == 0, err
     report = json.loads(stdout)
     assert report["computed"] == total - kept and report["reused"] == kept
+
+
+@pytest.mark.slow
+def test_interrupt_and_resume(tmp_path):
+    out = tmp_path / "s.nc"
+    proc, store = _mid_sweep_started(out)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == -signal.SIGINT, err  # ended by SIGINT after cleaning up: the shell's 130
+    assert "interrupted" in err and "Traceback" not in err
+    _rerun_computes_only_the_rest(out, store)
     # identical to the study run in one go
     ref = tmp_path / "ref.nc"
     assert main(["sweep", "--out", str(ref), "--workers", "2", *MID]) == 0
@@ -202,24 +213,15 @@ def test_killed_client_loses_no_finished_case(tmp_path):
     import psutil
 
     out = tmp_path / "s.nc"
-    proc = _cli("sweep", "--out", str(out), "--workers", "2", "--batch-size", "2", *MID)
-    store = CaseStore(out)
-    _wait_for_lines(store.path, 20, proc)
+    proc, store = _mid_sweep_started(out)
     children = psutil.Process(proc.pid).children(recursive=True)
     proc.kill()
     proc.communicate(timeout=60)
     _, alive = psutil.wait_procs(children, timeout=60)
     assert not alive, f"processes left running after the client was killed: {alive}"
-    kept = len(store.load())
-    total = 11 * 6 * 2
-    assert 20 <= kept < total and not out.exists()
-    proc = _cli("sweep", "--out", str(out), "--workers", "2", "--json", *MID)
-    stdout, err = proc.communicate(timeout=120)
-    assert proc.returncode == 0, err
-    report = json.loads(stdout)
-    assert report["computed"] == total - kept and report["reused"] == kept
+    _rerun_computes_only_the_rest(out, store)
     with xr.open_dataset(out) as ds:
-        assert int(ds["contact_force_max"].isnull().sum()) == 0 and ds["contact_force_max"].size == total
+        assert int(ds["contact_force_max"].isnull().sum()) == 0 and ds["contact_force_max"].size == 11 * 6 * 2
 
 
 @pytest.mark.slow

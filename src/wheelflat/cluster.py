@@ -25,12 +25,13 @@ START_METHODS = ("fork", "spawn", "forkserver")
 
 
 def prepare_workers() -> None:
-    """Load here what a sweep's workers need (scipy.linalg, the compiled time loop), so that workers
-    forked from this process start with it instead of each importing and loading it (about 1 s each)."""
-    import scipy.linalg  # noqa: F401  (the kernel fits)
-
+    """Load here what a sweep's workers need (scipy.linalg and the BLAS libraries of the kernel fits, the
+    compiled time loop), so that workers forked from this process start with it instead of each
+    importing and loading it (about 1 s each)."""
     from .fast import warm_up
+    from .kernel import blas_libraries
 
+    blas_libraries()
     warm_up()
 
 

@@ -155,12 +155,12 @@ def fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKer
     BLAS runs single-threaded here: the matrices are small, and threads only add overhead (2.5x slower
     with two threads on a 2-core machine).
     """
-    with _blas().limit(limits=1):
+    with blas_libraries().limit(limits=1):
         return _fit_kernel(track, speed, settings)
 
 
 @functools.cache
-def _blas() -> Any:
+def blas_libraries() -> Any:
     """The BLAS libraries of numpy and scipy.linalg (threadpoolctl), found once per process: the search
     of the loaded libraries took 2-9 ms, on fits of about 65 ms. A process forked later keeps them."""
     import scipy.linalg  # noqa: F401  (its own BLAS, which expm uses)

@@ -19,11 +19,17 @@ from numba import njit
 from .checks import check_run, check_series_memory
 from .contact import linear_stiffness, solve_contact, static_deflection
 from .kernel import TrackKernel, track_kernel
+from .metrics import Passages, solver_metrics
 from .params import Contact, Flat, NumericalError, ParameterError, SolverSettings, Track, Wagon
 from .solver import window_steps
 
 # columns of the series array
 T_Q, T_ZC, T_ZW, T_VC, T_VW, T_RAIL, T_R, T_FR, T_AC, T_AW, T_STUCK = range(11)
+
+
+#: slots of the metrics array filled by the march (see metrics.Accumulator for their definitions)
+(M_QMAX, M_QMIN, M_DQMAX, M_LOSS, M_ACC, M_SLIPPED, M_TRANSITIONS, M_BAD_STEP, M_LOSS_LONGEST, M_LOSS_COUNT,
+ M_FIRST_Q, M_FIRST_A, M_LAST_Q, M_LAST_A, N_METRICS) = range(15)  # fmt: skip
 
 
 @njit(cache=True, fastmath=False, nogil=True)
@@ -48,6 +54,7 @@ def _march(
     mu_kinetic: float,
     mu_stick: float,
     W: float,
+    complete: int,
     series: np.ndarray,
     keep: bool,
     metrics: np.ndarray,
@@ -73,9 +80,16 @@ def _march(
     q_min = Qo
     dq_max = 0.0
     loss = 0
+    loss_run = 0
+    loss_longest = 0
+    loss_count = 0
     acc_max = 0.0
     slipped = False
     transitions = 0
+    impact = -1
+    cur_q = 0.0
+    cur_a = 0.0
+    first_q = first_a = last_q = last_a = math.nan
     if keep:
         series[0, T_Q] = Qo
         series[0, T_STUCK] = 1.0
@@ -100,6 +114,10 @@ def _march(
             hist += near[j] * buf[pos + n0 - j]
         # velocity Verlet: kick, drift (vehicle.WagonModel.step)
         v_start = vc - vw
+        u_start = zc - zw
+        dQ_start = dQ
+        ac_start = ac
+        was_stuck = stuck
         vc_h = vc + 0.5 * dt * ac
         vw_h = vw + 0.5 * dt * aw
         zc += dt * vc_h
@@ -125,10 +143,30 @@ def _march(
         vc = vc_h + 0.5 * dt * ac
         vw = vw_h + 0.5 * dt * aw
         v_end = vc - vw
-        if (not stuck) and (not broke) and v_end * direction <= 0.0:
+        event_acc = 0.0
+        if broke and was_stuck:
+            sign = -direction
+            N0 = max(W + k * u_start, 0.0)
+            g0 = sign * (k * u_start - mc * dQ_start / M) - mu_stick * N0
+            g1 = sign * (k * u - mc * dQ / M) - mu_stick * N
+            theta = 0.0
+            if g1 != g0:
+                theta = min(max(g0 / (g0 - g1), 0.0), 1.0)
+            u_b = u_start + theta * (u - u_start)
+            a_stuck = -(dQ_start + theta * (dQ - dQ_start)) / M
+            a_slip = (-k * u_b - mu_kinetic * max(W + k * u_b, 0.0) * direction) / mc
+            event_acc = max(abs(a_stuck), abs(a_slip))
+            v = (mc * vc + mw * vw) / M
+            v_rel = (ac - aw) * (1.0 - theta) * dt
+            vc = v + mw / M * v_rel
+            vw = v - mc / M * v_rel
+        elif (not stuck) and (not broke) and v_end * direction <= 0.0:
             theta = 1.0
             if v_start != v_end:
                 theta = min(max(v_start / (v_start - v_end), 0.0), 1.0)
+            u_t = u_start + theta * (u - u_start)
+            a_slip = ac_start + theta * (ac - ac_start)
+            a_stuck = -(dQ_start + theta * (dQ - dQ_start)) / M
             v = (mc * vc + mw * vw) / M
             vc = vw = v
             demand = k * u - mc * dQ / M
@@ -136,6 +174,7 @@ def _march(
                 stuck = True
                 fr = demand
                 ac = aw = -dQ / M
+                event_acc = max(abs(a_slip), abs(a_stuck))
             else:
                 direction = -1.0 if demand > 0 else 1.0
                 fr = -mu_kinetic * N * direction
@@ -144,18 +183,41 @@ def _march(
                 v_rel = (ac - aw) * (1.0 - theta) * dt
                 vc = v + mw / M * v_rel
                 vw = v - mc / M * v_rel
+                a_rev = (-k * u_t - mu_kinetic * max(W + k * u_t, 0.0) * direction) / mc
+                event_acc = max(abs(a_slip), abs(a_rev))
         buf[pos] = dQ
         buf[pos + n0] = dQ
         Q = Qo + dQ
         if not (math.isfinite(zw) and math.isfinite(dQ)):
-            metrics[7] = i
+            metrics[M_BAD_STEP] = i
             return
+        # metrics (metrics.Accumulator.add)
+        acc = max(abs(ac), event_acc)
+        jj = int(math.floor(xi - xi_minus))
+        if jj != impact:
+            if impact >= 0 and impact < complete:
+                if math.isnan(first_q):
+                    first_q = cur_q
+                    first_a = cur_a
+                last_q = cur_q
+                last_a = cur_a
+            impact = jj
+            cur_q = Q
+            cur_a = acc
+        cur_q = max(cur_q, Q)
+        cur_a = max(cur_a, acc)
         q_max = max(q_max, Q)
         q_min = min(q_min, Q)
         dq_max = max(dq_max, dQ)
         if Q == 0.0:
             loss += 1
-        acc_max = max(acc_max, abs(ac))
+            loss_run += 1
+            if loss_run == 1:
+                loss_count += 1
+            loss_longest = max(loss_longest, loss_run)
+        else:
+            loss_run = 0
+        acc_max = max(acc_max, acc)
         if not stuck:
             slipped = True
         if broke:
@@ -172,14 +234,26 @@ def _march(
             series[i, T_AC] = ac
             series[i, T_AW] = aw
             series[i, T_STUCK] = 1.0 if stuck else 0.0
-    metrics[0] = q_max
-    metrics[1] = q_min
-    metrics[2] = dq_max
-    metrics[3] = loss
-    metrics[4] = acc_max
-    metrics[5] = 1.0 if slipped else 0.0
-    metrics[6] = transitions
-    metrics[7] = -1.0
+    if impact >= 0 and impact < complete:
+        if math.isnan(first_q):
+            first_q = cur_q
+            first_a = cur_a
+        last_q = cur_q
+        last_a = cur_a
+    metrics[M_QMAX] = q_max
+    metrics[M_QMIN] = q_min
+    metrics[M_DQMAX] = dq_max
+    metrics[M_LOSS] = loss
+    metrics[M_ACC] = acc_max
+    metrics[M_SLIPPED] = 1.0 if slipped else 0.0
+    metrics[M_TRANSITIONS] = transitions
+    metrics[M_BAD_STEP] = -1.0
+    metrics[M_LOSS_LONGEST] = loss_longest
+    metrics[M_LOSS_COUNT] = loss_count
+    metrics[M_FIRST_Q] = first_q
+    metrics[M_FIRST_A] = first_a
+    metrics[M_LAST_Q] = last_q
+    metrics[M_LAST_A] = last_a
 
 
 def warm_up() -> None:
@@ -187,9 +261,9 @@ def warm_up() -> None:
     with a one-step march on dummy data; workers forked afterwards inherit the machine code."""
     near = np.full(2, 1e-9)
     poles = np.zeros(1, dtype=np.complex128)
-    metrics = np.zeros(8)
+    metrics = np.zeros(N_METRICS)
     _march(1, 1e-5, 1.0, 0.5, 0.0, 0.01, 1e5, True, 1e9, 1e11, 1e-4, near, poles, poles.copy(),
-           1e4, 1e3, 1e6, 0.3, 0.3, 1e5, np.zeros((1, 11)), False, metrics)  # fmt: skip
+           1e4, 1e3, 1e6, 0.3, 0.3, 1e5, 0, np.zeros((1, 11)), False, metrics)  # fmt: skip
 
 
 def solve_fast(
@@ -226,7 +300,8 @@ def solve_fast(
     hertz = contact.law == "hertz"
     delta_o = static_deflection(Qo, contact.hertz_constant) if hertz else Qo / kH
     series = np.zeros((n + 1 if keep_series else 1, 11))
-    metrics = np.zeros(8)
+    metrics = np.zeros(N_METRICS)
+    passages = Passages.of(wagon.wheel_radius, flat.length, settings.revolutions)
     _march(
         n,
         settings.dt,
@@ -248,22 +323,31 @@ def solve_fast(
         wagon.friction_kinetic,
         max(wagon.friction_static, wagon.friction_kinetic),
         wagon.carbody_mass * wagon.gravity,
+        passages.complete,
         series,
         keep_series,
         metrics,
     )
-    if metrics[7] >= 0:
-        raise NumericalError(f"non-finite state at step {int(metrics[7])} (t = {metrics[7] * settings.dt:.6g} s)")
+    if metrics[M_BAD_STEP] >= 0:
+        step = int(metrics[M_BAD_STEP])
+        raise NumericalError(f"non-finite state at step {step} (t = {step * settings.dt:.6g} s)")
+    dt = settings.dt
+    m = metrics
     out: dict[str, Any] = {
-        "metrics": {
-            "contact_force_max_N": float(metrics[0]),
-            "contact_force_min_N": float(metrics[1]),
-            "dynamic_force_max_N": float(metrics[2]),
-            "contact_loss_time_s": float(metrics[3] * settings.dt),
-            "carbody_acceleration_max_m_s2": float(metrics[4]),
-            "suspension_slipped": bool(metrics[5]),
-            "stick_to_slip_transitions": int(metrics[6]),
-        }
+        "metrics": solver_metrics(
+            m[M_QMAX],
+            m[M_QMIN],
+            m[M_DQMAX],
+            m[M_LOSS] * dt,
+            m[M_LOSS_LONGEST] * dt,
+            int(m[M_LOSS_COUNT]),
+            m[M_ACC],
+            bool(m[M_SLIPPED]),
+            int(m[M_TRANSITIONS]),
+            passages.complete,
+            (m[M_FIRST_Q], m[M_FIRST_A]),
+            (m[M_LAST_Q], m[M_LAST_A]),
+        )  # fmt: skip
     }
     if keep_series:
         s = series

@@ -6,7 +6,8 @@ Contract
 (t = 0, all dynamic parts zero, suspension stuck) over ``settings.revolutions`` wheel revolutions with
 the fixed step ``settings.dt`` and returns a dict of arrays on ``t = 0, dt, ..., N dt`` (SI units):
 
-``t, Q, dQ, zc, zw, vc, vw, rail, r, friction, elastic, ac, aw, stuck``.
+``t, Q, dQ, zc, zw, vc, vw, rail, r, friction, elastic, ac, aw, stuck``, and ``metrics``, a dict of the
+run's metrics accumulated during the march by :class:`wheelflat.metrics.Accumulator`.
 
 At each step the wagon is advanced by velocity Verlet (:mod:`wheelflat.vehicle`); the rail displacement
 under the wheel is the convolution of the dynamic contact force with the track's Green's function for a
@@ -27,9 +28,13 @@ import numpy as np
 from .checks import check_run, check_series_memory
 from .contact import contact_force, linear_stiffness, static_deflection
 from .flat import flat_excitation
+from .metrics import Accumulator, Passages
 from .params import Contact, Flat, NumericalError, ParameterError, SolverSettings, Track, Wagon
 from .track import GreenFunction, green_function
 from .vehicle import WagonModel, WagonState
+
+#: bump when the time march changes its results (stored study cases made by another march are not reused)
+MARCH_VERSION = 2
 
 
 def window_steps(wagon: Wagon, speed: float, settings: SolverSettings) -> int:
@@ -90,6 +95,7 @@ def solve_reference(
     stuck = np.ones(n + 1, dtype=bool)
     model = WagonModel(wagon)
     s = WagonState()
+    acc = Accumulator(Qo, dt, Passages.of(wagon.wheel_radius, flat.length, settings.revolutions))
 
     for i in range(1, n + 1):
         m = min(i, M)
@@ -99,7 +105,8 @@ def solve_reference(
             q = contact_force(delta_o + zw - history - r[i], c0, Qo, contact.law, kH, CH)  # Eq. (18)
             return q - Qo
 
-        model.step(s, dt, dynamic_force)
+        broke = model.step(s, dt, dynamic_force)
+        acc.add(speed * (i * dt) / (2.0 * math.pi * wagon.wheel_radius), Qo + s.dQ, s.ac, s.stuck, broke, s.event_acc)
         dQ[i] = s.dQ
         rail[i] = history + c0 * s.dQ
         out["zc"][i], out["zw"][i], out["vc"][i], out["vw"][i] = s.zc, s.zw, s.vc, s.vw
@@ -117,4 +124,5 @@ def solve_reference(
         "elastic": wagon.suspension_stiffness * (out["zc"] - out["zw"]),
         "stuck": stuck,
         **out,
+        "metrics": acc.result(),
     }

@@ -1,0 +1,219 @@
+"""The metrics of a run: one registry of names, units and meanings, and their readable accumulator.
+
+Each metric has one name everywhere: its JSON key (``run --json``, ``Result.metrics``, the unit in the name)
+and its study variable (CF style, the unit in the attributes) come from :data:`METRICS`, and ``wheelflat plot
+--metric`` takes either. :class:`Accumulator` is the definition: the reference solver feeds it step by step;
+the fast solver's compiled loop (:mod:`wheelflat.fast`) does the same arithmetic inline, and the tests hold
+the two to each other.
+
+Impacts. The flat meets the rail once a revolution; passage j (j = 0, 1, ...) spans ``j + xi- <= xi <=
+j + xi+`` with ``xi = V t / (2 pi R)`` (Eqs. 13-15). Impact j is the part of the window from the start of
+passage j to the start of passage j + 1. Only impacts whose passage is complete in the window count: the
+``_first_impact`` and ``_last_impact`` metrics are the maxima within the first and the last of them, and
+``window_dependent`` says whether they differ by more than :data:`WINDOW_TOLERANCE`, so that a metric that
+still changes from impact to impact (the suspension's slip state settling) is not read as a property of the
+wheel.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+#: relative difference between the last and the first impact above which ``window_dependent`` is set [-]
+WINDOW_TOLERANCE = 0.05
+
+
+@dataclass(frozen=True)
+class Metric:
+    """A summary number of a run.
+
+    Attributes
+    ----------
+    key : the ``run --json`` / ``Result.metrics`` key, unit in the name
+    variable : the study variable, unit in its attributes; None where the metric is not a study variable
+    unit : unit as printed (``-`` for counts and flags)
+    cf_unit : UDUNITS unit of the study variable
+    meaning : long name
+    kind : ``float``, ``int`` or ``bool``
+    """
+
+    key: str
+    variable: str | None
+    unit: str
+    cf_unit: str
+    meaning: str
+    kind: str = "float"
+
+
+_TABLE = [
+    ("contact_force_max_N", "contact_force_max", "N", "N", "largest contact force over the window"),
+    ("contact_force_min_N", "contact_force_min", "N", "N", "smallest contact force over the window"),
+    ("dynamic_force_max_N", "dynamic_force_max", "N", "N", "largest dynamic contact force Q - Qo"),
+    ("static_load_N", "static_load", "N", "N", "static wheel load Qo"),
+    ("contact_stiffness_N_m", "contact_stiffness", "N/m", "N m-1", "linearised contact stiffness kH, Eq. (9)"),
+    ("contact_loss_time_s", "contact_loss_time", "s", "s", "total time without contact over the window (Q = 0)"),
+    ("contact_loss_longest_s", "contact_loss_longest", "s", "s", "longest single loss of contact"),
+    ("contact_loss_count", "contact_loss_count", "-", "1", "number of separate losses of contact", "int"),
+    ("carbody_acceleration_max_m_s2", "carbody_acceleration_max", "m/s^2", "m s-2",
+     "largest |carbody acceleration| over the window"),
+    ("suspension_slipped", "suspension_slipped", "-", "1", "whether the suspension slipped at any time", "bool"),
+    ("stick_to_slip_transitions", "stick_to_slip_transitions", "-", "1", "number of stick -> slip transitions",
+     "int"),
+    ("flat_passages", "flat_passages", "-", "1", "complete passages of the flat over the rail in the window", "int"),
+    ("contact_force_max_first_impact_N", "contact_force_max_first_impact", "N", "N",
+     "largest contact force of the first impact"),
+    ("contact_force_max_last_impact_N", "contact_force_max_last_impact", "N", "N",
+     "largest contact force of the last impact"),
+    ("carbody_acceleration_max_first_impact_m_s2", "carbody_acceleration_max_first_impact", "m/s^2", "m s-2",
+     "largest |carbody acceleration| of the first impact"),
+    ("carbody_acceleration_max_last_impact_m_s2", "carbody_acceleration_max_last_impact", "m/s^2", "m s-2",
+     "largest |carbody acceleration| of the last impact"),
+    ("window_dependent", "window_dependent", "-", "1",
+     f"the last impact's peak force or acceleration differs from the first's by more than {WINDOW_TOLERANCE:.0%}",
+     "bool"),
+    ("speed_km_h", None, "km/h", "km h-1", "running speed"),
+]  # fmt: skip
+
+#: JSON key -> :class:`Metric`, in the order of ``Result.metrics``
+METRICS: dict[str, Metric] = {str(row[0]): Metric(*row) for row in _TABLE}  # type: ignore[arg-type]
+#: study variable -> :class:`Metric`
+STUDY_VARIABLES: dict[str, Metric] = {m.variable: m for m in METRICS.values() if m.variable is not None}
+
+
+def study_variable(name: str) -> str:
+    """A metric's study variable from either of its names (``contact_force_max_N`` or ``contact_force_max``)."""
+    if name in STUDY_VARIABLES:
+        return name
+    if name in METRICS and METRICS[name].variable:
+        return METRICS[name].variable  # type: ignore[return-value]
+    return name
+
+
+@dataclass(frozen=True)
+class Passages:
+    """Where the flat meets the rail, in revolutions xi = V t / (2 pi R) (Eqs. 13-15).
+
+    Attributes
+    ----------
+    xi_minus, xi_plus : start and end of the first passage [rev]
+    complete : number of passages complete within the window [-]
+    """
+
+    xi_minus: float
+    xi_plus: float
+    complete: int
+
+    @classmethod
+    def of(cls, wheel_radius: float, flat_length: float, revolutions: float) -> Passages:
+        half = 0.5 * flat_length
+        xi_minus = 0.5 * (1.0 - half / (math.pi * wheel_radius))  # Eq. (14)
+        xi_plus = 0.5 * (1.0 + half / (math.pi * wheel_radius))  # Eq. (15)
+        complete = int(math.floor(revolutions - xi_plus + 1e-12)) + 1 if revolutions >= xi_plus - 1e-12 else 0
+        return cls(xi_minus, xi_plus, complete)
+
+    def impact(self, xi: float) -> int:
+        """Index of the impact that the instant ``xi`` [rev] belongs to; -1 before the first passage."""
+        return int(math.floor(xi - self.xi_minus))
+
+
+class Accumulator:
+    """Metrics of a run fed one step at a time (the definition the fast solver's loop follows).
+
+    Parameters
+    ----------
+    static_load : Qo [N]
+    dt : time step [s]
+    passages : the flat's passages in the window
+    """
+
+    def __init__(self, static_load: float, dt: float, passages: Passages) -> None:
+        self.Qo, self.dt, self.passages = static_load, dt, passages
+        self.q_max = self.q_min = static_load
+        self.dq_max = 0.0
+        self.loss_steps = self.loss_run = self.loss_longest = self.loss_count = 0
+        self.acc_max = 0.0
+        self.slipped = False
+        self.transitions = 0
+        self.impact = -1  # the impact of the current step
+        self.cur_q = self.cur_a = 0.0  # maxima of the current impact
+        self.first: tuple[float, float] | None = None
+        self.last: tuple[float, float] | None = None
+
+    def _close_impact(self) -> None:
+        if 0 <= self.impact < self.passages.complete:
+            if self.first is None:
+                self.first = (self.cur_q, self.cur_a)
+            self.last = (self.cur_q, self.cur_a)
+
+    def add(self, xi: float, Q: float, ac: float, stuck: bool, broke: bool, event_acc: float) -> None:
+        """One step: revolution xi [rev], contact force Q [N], carbody acceleration ac [m/s^2] at the end of
+        the step, the suspension's state, whether it broke loose in the step, and the largest |carbody
+        acceleration| at a stick/slip event inside the step [m/s^2] (0 if none)."""
+        acc = max(abs(ac), event_acc)
+        j = self.passages.impact(xi)
+        if j != self.impact:
+            self._close_impact()
+            self.impact = j
+            self.cur_q, self.cur_a = Q, acc
+        self.cur_q = max(self.cur_q, Q)
+        self.cur_a = max(self.cur_a, acc)
+        self.q_max = max(self.q_max, Q)
+        self.q_min = min(self.q_min, Q)
+        self.dq_max = max(self.dq_max, Q - self.Qo)
+        if Q == 0.0:
+            self.loss_steps += 1
+            self.loss_run += 1
+            if self.loss_run == 1:
+                self.loss_count += 1
+            self.loss_longest = max(self.loss_longest, self.loss_run)
+        else:
+            self.loss_run = 0
+        self.acc_max = max(self.acc_max, acc)
+        self.slipped = self.slipped or not stuck
+        self.transitions += int(broke)
+
+    def result(self) -> dict[str, Any]:
+        """The metrics accumulated so far, keyed as :data:`METRICS` (the solver's part of them)."""
+        self._close_impact()
+        self.impact = -2  # closed: a second call does not count the last impact again
+        first = self.first or (math.nan, math.nan)
+        last = self.last or (math.nan, math.nan)
+        return solver_metrics(
+            self.q_max, self.q_min, self.dq_max, self.loss_steps * self.dt, self.loss_longest * self.dt,
+            self.loss_count, self.acc_max, self.slipped, self.transitions, self.passages.complete, first, last,
+        )  # fmt: skip
+
+
+def _differs(a: float, b: float) -> bool:
+    return bool(abs(a - b) > WINDOW_TOLERANCE * max(abs(a), abs(b)))
+
+
+def solver_metrics(
+    q_max: float, q_min: float, dq_max: float, loss_time: float, loss_longest: float, loss_count: int,
+    acc_max: float, slipped: bool, transitions: int, passages: int, first: tuple[float, float],
+    last: tuple[float, float],
+) -> dict[str, Any]:  # fmt: skip
+    """The solver's metrics as a dict (both solvers): per-impact values are None without a complete passage."""
+
+    def opt(x: float) -> float | None:
+        return None if math.isnan(x) else float(x)
+
+    return {
+        "contact_force_max_N": float(q_max),
+        "contact_force_min_N": float(q_min),
+        "dynamic_force_max_N": float(dq_max),
+        "contact_loss_time_s": float(loss_time),
+        "contact_loss_longest_s": float(loss_longest),
+        "contact_loss_count": int(loss_count),
+        "carbody_acceleration_max_m_s2": float(acc_max),
+        "suspension_slipped": bool(slipped),
+        "stick_to_slip_transitions": int(transitions),
+        "flat_passages": int(passages),
+        "contact_force_max_first_impact_N": opt(first[0]),
+        "contact_force_max_last_impact_N": opt(last[0]),
+        "carbody_acceleration_max_first_impact_m_s2": opt(first[1]),
+        "carbody_acceleration_max_last_impact_m_s2": opt(last[1]),
+        "window_dependent": passages > 1 and (_differs(first[0], last[0]) or _differs(first[1], last[1])),
+    }

@@ -20,7 +20,7 @@ def _private_kernel_cache(tmp_path_factory):
 
 @pytest.fixture(autouse=True)
 def _quiet_friction_warning():
-    # The paper's presets have mu_s < mu_c (NOTES item 6); the warning is tested on its own.
+    # The paper's presets have mu_s < mu_c (docs/paper.md, note 6); the warning is tested on its own.
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*friction_static.*below.*")
         yield

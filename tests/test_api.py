@@ -21,8 +21,9 @@ def test_simulate_result_object(tmp_path):
     df = res.to_dataframe()
     assert "Q [N]" in df.columns and len(df) == ds.sizes["t"]
     paths = res.save(tmp_path)
-    doc = json.loads(paths[2].read_text())
-    assert doc["provenance"]["track"]["rail_modulus"] == 210e9
+    assert [p.name for p in paths] == ["run.nc", "run.json"]  # CSV only when asked (csv=True)
+    doc = json.loads(paths[1].read_text())
+    assert doc["parameters"]["track"]["rail_modulus"] == 210e9  # the name run --json uses too
     assert not list(tmp_path.glob(".*"))  # no temporary files left behind
 
 
@@ -51,8 +52,8 @@ def test_plot_on_given_axes():
     res = wheelflat.simulate(revolutions=0.6)
     fig, ax = plt.subplots()
     assert res.plot(ax=ax) is ax
-    fig3 = res.plot()
-    assert len(fig3.axes) == 3
+    fig4 = res.plot()
+    assert len(fig4.axes) == 4  # whole window, zoom on the impact, displacements, suspension forces
     plt.close("all")
 
 

@@ -26,8 +26,11 @@ _EXPORTS = {
     "Result": "results",
     "simulate": "api",
 }
+#: submodules that the documentation uses as ``wheelflat.NAME.function(...)``
+_SUBMODULES = ("presets", "metrics", "registry")
 
 if TYPE_CHECKING:
+    from . import metrics, presets, registry
     from .api import simulate
     from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
     from .results import Result
@@ -41,6 +44,9 @@ __all__ = [
     "Track",
     "Wagon",
     "__version__",
+    "metrics",
+    "presets",
+    "registry",
     "simulate",
 ]
 
@@ -48,4 +54,10 @@ __all__ = [
 def __getattr__(name: str) -> Any:
     if name in _EXPORTS:
         return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    if name in _SUBMODULES:
+        return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

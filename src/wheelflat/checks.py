@@ -111,9 +111,21 @@ def check_run(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: f
             f"({STEPS_PER_CONTACT_PERIOD} steps per {period * 1e3:.2f} ms contact period) and flat passage "
             f"({STEPS_PER_FLAT_PASSAGE} steps per {passage_time(speed, flat) * 1e3:.2f} ms)"
         )
-    if wagon.friction_static < wagon.friction_kinetic:
+    from .metrics import Passages
+    from .presets import documented_friction
+
+    passages = Passages.of(R, flat.length, settings.revolutions)
+    if flat.depth > 0 and passages.complete == 0:
+        warnings.warn(
+            f"solver.revolutions = {settings.revolutions:g} rev holds no complete passage of the flat (the first ends "
+            f"at {passages.xi_plus:.3f} rev): the run's peak is not an impact's (metric flat_passages = 0)",
+            stacklevel=3,
+        )
+
+    if wagon.friction_static < wagon.friction_kinetic and not documented_friction(wagon):
         warnings.warn(
             f"wagon.friction_static = {wagon.friction_static:g} is below wagon.friction_kinetic = "
-            f"{wagon.friction_kinetic:g}; stick holds while the demand is at most the larger one (NOTES item 6)",
+            f"{wagon.friction_kinetic:g}; stick holds while the demand is at most the larger one "
+            "(docs/paper.md, note 6)",
             stacklevel=3,
         )

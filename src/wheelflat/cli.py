@@ -19,8 +19,13 @@ from . import __version__, presets
 from ._signals import INTERRUPTED
 from .params import Contact, Flat, NumericalError, ParameterError, SolverSettings
 
+# rich_markup_mode=None: click's own help layout, which keeps the units in square brackets ("[km/h]") that
+# rich would read as markup, and shows flags as flags
 app = typer.Typer(
-    add_completion=False, no_args_is_help=True, help="Freight wagon with a wheel flat on ballasted track."
+    add_completion=False,
+    no_args_is_help=True,
+    rich_markup_mode=None,
+    help="Freight wagon with a wheel flat on ballasted track.",
 )
 
 
@@ -54,29 +59,58 @@ def _warning_line(message: Any, category: Any, filename: Any, lineno: Any, file:
     print(f"warning: {message}", file=sys.stderr)
 
 
+def _print_version(value: bool) -> None:
+    if value:
+        print(f"wheelflat {__version__}")
+        raise typer.Exit(0)
+
+
 @app.callback()
 def _root(
-    debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of internal errors.")] = False,
+    debug: Annotated[
+        bool, typer.Option("--debug", help="Show tracebacks of internal errors (also after the subcommand).")
+    ] = False,
+    version: Annotated[
+        bool, typer.Option("--version", help="Print the version and exit.", callback=_print_version, is_eager=True)
+    ] = False,
 ) -> None:
-    """Freight wagon with a wheel flat on ballasted track (read by :func:`main` before parsing)."""
+    """Freight wagon with a wheel flat on ballasted track (--debug is read by :func:`main` before parsing)."""
+
+
+SET_HELP = (
+    "Any scalar parameter by name or short name, SI units or a value with its unit: wagon.Mc=8000, "
+    "contact.kH='1120 MN/m' (repeatable; `wheelflat presets` lists the names)."
+)
 
 
 @app.command()
 def run(
     ctx: typer.Context,
-    wagon: Annotated[str, typer.Option(help="Wagon preset (see `wheelflat presets`).")] = "esx-loaded",
-    track: Annotated[str, typer.Option(help="Track preset.")] = "ballasted-concrete",
+    wagon: Annotated[
+        str | None, typer.Option(help="Wagon preset (see `wheelflat presets`) [default: esx-loaded].")
+    ] = None,
+    track: Annotated[str | None, typer.Option(help="Track preset [default: ballasted-concrete].")] = None,
     speed: Annotated[float, typer.Option(help="Running speed [km/h].")] = 120.0,
     flat_depth: Annotated[float, typer.Option(help="Flat depth e [mm].")] = 0.2,
     flat_length: Annotated[float, typer.Option(help="Flat length 2l [mm].")] = 60.0,
-    contact: Annotated[str, typer.Option(help="Contact law: linear (Eq. 8) or hertz.")] = "linear",
+    contact: Annotated[str | None, typer.Option(help="Contact law: linear (Eq. 8) or hertz [default: linear].")] = None,
     contact_stiffness: Annotated[
-        float | None, typer.Option(help="Linear contact stiffness kH [MN/m] instead of Eqs. (9)-(10).")
+        float | None,
+        typer.Option(help="Linear contact stiffness kH [MN/m] instead of Eqs. (9)-(10); linear law only."),
     ] = None,
-    revolutions: Annotated[float, typer.Option(help="Simulated window [wheel revolutions].")] = 2.0,
-    dt: Annotated[float | None, typer.Option(help="Time step [s] (default 1e-5).")] = None,
+    set_: Annotated[list[str] | None, typer.Option("--set", metavar="NAME=VALUE", help=SET_HELP)] = None,
+    spec: Annotated[
+        Path | None, typer.Option(help="TOML parameter file: [wagon], [track], [contact], [solver] tables.")
+    ] = None,
+    revolutions: Annotated[
+        float | None, typer.Option(help="Simulated window [wheel revolutions] [default: 2].")
+    ] = None,
+    dt: Annotated[float | None, typer.Option(help="Time step [s] [default: 1e-5].")] = None,
     solver: Annotated[str, typer.Option(help="fast (compiled, default) or reference (direct convolution).")] = "fast",
-    out: Annotated[Path | None, typer.Option(help="Folder for run.nc, run.csv, run.json (and run.png).")] = None,
+    out: Annotated[
+        Path | None, typer.Option(help="Folder for run.nc and run.json (run.csv with --csv, run.png with --plot).")
+    ] = None,
+    csv: Annotated[bool, typer.Option("--csv", help="With --out: also write the time series as run.csv.")] = False,
     plot: Annotated[bool, typer.Option("--plot", help="With --out: also write run.png.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object of metrics on stdout.")] = False,
     metrics_only: Annotated[
@@ -86,34 +120,44 @@ def run(
 ) -> None:
     """Simulate one run and print its metrics."""
     from .api import simulate
+    from .paramfile import load_parameters
 
-    if plot and out is None:
-        raise UserError("--plot needs --out DIR to write the PNG into")
+    if (plot or csv) and out is None:
+        raise UserError(f"{'--plot' if plot else '--csv'} needs --out DIR to write into")
     if metrics_only and out is not None:
         raise UserError("--metrics-only keeps no time series to write: drop --out or --metrics-only")
     if out is not None and not force:
-        existing = [p.name for p in (out / "run.nc", out / "run.csv", out / "run.json", out / "run.png") if p.exists()]
+        names = ["run.nc", "run.json"] + ["run.csv"] * csv + ["run.png"] * plot
+        existing = [n for n in names if (out / n).exists()]
         if existing:
             raise UserError(f"--out {out} already holds {', '.join(existing)}; add --force to replace them")
-    settings = SolverSettings(revolutions=revolutions) if dt is None else SolverSettings(revolutions=revolutions, dt=dt)
-    if contact not in ("linear", "hertz"):
+    if contact is not None and contact not in ("linear", "hertz"):
         raise UserError(f"--contact = {contact!r} is not one of linear, hertz")
+    params = load_parameters(spec, set_)
+    law = contact or params.law or "linear"
+    if contact_stiffness is not None:
+        if law == "hertz":
+            raise UserError(
+                "--contact-stiffness sets kH of the linear law and does nothing with --contact hertz "
+                "(the Hertz law takes CH: --set contact.CH=VALUE [N/m^1.5])"
+            )
+        params.set("contact.kH", contact_stiffness * 1e6)
+    for group, preset in (("wagon", wagon), ("track", track)):
+        if preset is not None:  # the command line wins over the file
+            params.presets[group] = preset
     res = simulate(
-        wagon=wagon,
-        track=track,
-        speed=speed / 3.6,
+        wagon=params.wagon(),
+        track=params.track(),
+        speed_kmh=speed,
         flat=Flat(depth=flat_depth * 1e-3, length=flat_length * 1e-3),
-        contact=Contact(
-            law=contact,  # type: ignore[arg-type]
-            stiffness=None if contact_stiffness is None else contact_stiffness * 1e6,
-        ),
-        settings=settings,
+        contact=params.contact(law),
+        settings=params.settings(revolutions=revolutions, dt=dt),
         solver=solver,
         metrics_only=metrics_only,
     )
     files: list[str] = []
     if out is not None:
-        files = [str(p) for p in res.save(out)]
+        files = [str(p) for p in res.save(out, csv=csv)]
         if plot:
             from .plots import save_figure
 
@@ -162,9 +206,17 @@ def sweep(
     flat_length: Annotated[str | None, typer.Option(help="Flat lengths [mm], list or range.")] = None,
     contact: Annotated[str | None, typer.Option(help="Contact laws: linear,hertz.")] = None,
     set_: Annotated[
-        list[str] | None, typer.Option("--set", help="Any scalar parameter, SI: wagon.k=2.0e6,2.57e6 (repeatable).")
+        list[str] | None,
+        typer.Option(
+            "--set",
+            metavar="NAME=VALUES",
+            help="An axis of any scalar parameter, SI: wagon.k=2.0e6,2.57e6 (repeatable).",
+        ),
     ] = None,
-    spec: Annotated[Path | None, typer.Option(help="TOML sweep file ([sweep], [sweep.set], [solver]).")] = None,
+    spec: Annotated[
+        Path | None,
+        typer.Option(help="TOML file: [sweep], [sweep.set], and the fixed [wagon], [track], [contact], [solver]."),
+    ] = None,
     track: Annotated[str | None, typer.Option(help="Track preset.")] = None,
     revolutions: Annotated[float | None, typer.Option(help="Window [wheel revolutions] of every case.")] = None,
     dt: Annotated[float | None, typer.Option(help="Time step [s].")] = None,
@@ -182,8 +234,17 @@ def sweep(
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object (counts, files) on stdout.")] = False,
 ) -> None:
     """Run a parameter study on Dask; resumable: rerun the same command to finish an interrupted one."""
+    import os
+
     from .sweep import run_sweep
     from .sweepspec import build_spec
+
+    remote = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
+    local_only = [name for name, v in (("--workers", workers), ("--start-method", start_method)) if v is not None]
+    if remote and local_only:
+        raise UserError(
+            f"{' and '.join(local_only)} start local workers and do nothing with the scheduler {remote}: drop them"
+        )
 
     settings: dict[str, Any] = {}
     if revolutions is not None:
@@ -218,16 +279,24 @@ def plot(
     study: Annotated[Path, typer.Argument(help="A study written by `wheelflat sweep` (.nc or .zarr).")],
     out: Annotated[Path | None, typer.Option(help="Folder for the PNG files (default: beside the study).")] = None,
     metric: Annotated[
-        list[str] | None, typer.Option(help="Metrics to draw (default: dynamic force, acceleration, loss).")
+        list[str] | None,
+        typer.Option(help="Metrics, by study or JSON name (default: peak and dynamic force, acceleration, loss)."),
+    ] = None,
+    x: Annotated[
+        str | None, typer.Option("--x", help="Swept axis on the horizontal axis (default: speed, else the first).")
+    ] = None,
+    threshold: Annotated[
+        list[float] | None,
+        typer.Option(help="Horizontal line at this value, in the plot's unit [kN for forces] (repeatable)."),
     ] = None,
 ) -> None:
-    """Draw a study: each metric against speed, one curve per other swept value; heat maps for two axes."""
+    """Draw a study: each metric against one swept axis, a curve per other value; heat maps for two axes."""
     from .plots import plot_study
     from .sweep import open_study
 
     ds = open_study(study)
     try:
-        paths = plot_study(ds, out or study.parent, stem=study.stem, metrics=metric)
+        paths = plot_study(ds, out or study.parent, stem=study.stem, metrics=metric, x=x, thresholds=threshold)
     finally:
         ds.close()
     for p in paths:
@@ -236,18 +305,26 @@ def plot(
 
 @app.command(name="presets")
 def list_presets() -> None:
-    """List wagon and track presets with their values and sources."""
-    for title, table in (("wagons", presets.WAGONS), ("tracks", presets.TRACKS)):
+    """List wagon and track presets with their values, units, short names and sources."""
+    from .registry import PARAMETERS
+
+    for group, title, table in (("wagon", "wagons", presets.WAGONS), ("track", "tracks", presets.TRACKS)):
         print(f"{title}:")
         for name, factory in table.items():
             obj = factory()
             print(f"  {name}  ({obj.source})")
             for key, value in obj.to_dict().items():
-                if key not in ("name", "source"):
-                    print(f"      {key} = {value:g}")
+                if key in ("name", "source"):
+                    continue
+                p = PARAMETERS[f"{group}.{key}"]
+                print(f"      {key} ({p.alias}) = {value:g} {p.unit}".ljust(52) + f"  {p.meaning}")
     c = Contact()
+    ch = PARAMETERS["contact.hertz_constant"]
     print("contact (default):")
-    print(f"      law = {c.law}, hertz_constant = {c.hertz_constant:g} N/m^1.5 (seed paper, Sect. 3)")
+    print(f"      law = {c.law} (linear, Eq. 8, or hertz)")
+    print(f"      hertz_constant ({ch.alias}) = {c.hertz_constant:g} {ch.unit}".ljust(52) + "  seed paper, Sect. 3")
+    print("      stiffness (kH) = from Eqs. (9)-(10), kH = Qo / delta_o [N/m]; linear law only")
+    print("values are SI; --set takes the field or the short name (wagon.Mc=8000) and accepts units ('8 t').")
 
 
 def _internal_error(e: BaseException, debug: bool) -> int:
@@ -269,6 +346,8 @@ def main(argv: list[str] | None = None, *, program: bool = False) -> int:
     is ignored. In-process callers (tests, scripts) leave it False."""
     args = sys.argv[1:] if argv is None else list(argv)
     debug = "--debug" in args
+    if debug:  # taken anywhere on the line, before or after the subcommand
+        args = [a for a in args if a != "--debug"]
     warnings.showwarning = _warning_line
     interrupted = "interrupted; files being written were left as they were"
     try:

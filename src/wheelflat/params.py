@@ -240,6 +240,11 @@ class Contact(_Params):
                 1e11,
                 _prefix_hint(float(self.stiffness), 1.1e9, "N/m"),
             )
+        if self.stiffness is not None and self.law == "hertz":
+            raise ParameterError(
+                f"contact.stiffness = {float(self.stiffness):g} N/m (kH) is the linear law's stiffness and does "
+                "nothing for the hertz law, which takes contact.hertz_constant (CH) [N/m^1.5]"
+            )
 
 
 @dataclass(frozen=True)

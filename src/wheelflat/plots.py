@@ -24,6 +24,17 @@ def _pyplot() -> Any:
     return plt
 
 
+def _legend_above(ax: Any, ncol: int = 3) -> None:
+    """A legend in a row above the axes, where it cannot cover a curve."""
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=ncol, fontsize=8, frameon=False, borderaxespad=0.0)
+
+
+def impact_window(t: np.ndarray, q: np.ndarray, before: float = 3e-3, after: float = 9e-3) -> np.ndarray:
+    """Mask of the samples from ``before`` [s] ahead of the largest contact force to ``after`` [s] past it."""
+    tp = t[int(np.argmax(q))]
+    return (t >= tp - before) & (t <= tp + after)
+
+
 def plot_result(result: Result, ax: Any = None) -> Any:
     """Time histories of one run; see :meth:`wheelflat.results.Result.plot`."""
     s = result.series
@@ -34,25 +45,50 @@ def plot_result(result: Result, ax: Any = None) -> Any:
         ax.set_ylabel("contact force Q [kN]")
         return ax
     plt = _pyplot()
-    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
-    axes[0].plot(t_ms, s["Q"] / 1e3, color="C3")
-    axes[0].axhline(result.wagon.static_load / 1e3, color="0.6", lw=0.8, ls="--", label="static load")
-    axes[0].set_ylabel("contact force [kN]")
-    axes[0].legend(loc="upper right")
-    axes[1].plot(t_ms, s["zw"] * 1e3, label="wheel")
-    axes[1].plot(t_ms, s["rail"] * 1e3, label="rail under wheel")
-    axes[1].plot(t_ms, s["zc"] * 1e3, label="carbody")
-    axes[1].set_ylabel("displacement, down + [mm]")
-    axes[1].legend(loc="upper right")
-    axes[2].plot(t_ms, s["friction"] / 1e3, label="dry friction")
-    axes[2].plot(t_ms, s["elastic"] / 1e3, label="elastic k(zc - zw)")
-    axes[2].set_ylabel("suspension force [kN]")
-    axes[2].set_xlabel("time [ms]")
-    axes[2].legend(loc="upper right")
+    fig, axes = plt.subplots(2, 2, figsize=(12, 7.5))
+    Qo = result.wagon.static_load / 1e3
+    q = s["Q"] / 1e3
+    a = axes[0, 0]
+    a.plot(t_ms, q, color="C3", lw=0.9, label="contact force")
+    a.axhline(Qo, color="0.5", lw=0.8, ls="--", label="static load")
+    a.set_ylabel("contact force [kN]")
+    a.set_xlabel("time [ms]")
+    _legend_above(a)
+    # zoom on the largest impact, the peak labelled
+    z = axes[0, 1]
+    win = impact_window(s["t"], s["Q"])
+    i = int(np.argmax(s["Q"]))
+    z.plot(t_ms[win], q[win], color="C3", lw=1.2, label="contact force")
+    z.axhline(Qo, color="0.5", lw=0.8, ls="--", label="static load")
+    lost = win & (s["Q"] == 0.0)
+    if lost.any():
+        z.fill_between(t_ms, 0, q.max(), where=lost, color="C0", alpha=0.15, lw=0, label="contact lost")
+    z.plot([t_ms[i]], [q[i]], "o", color="k", ms=4)
+    z.annotate(f"peak {q[i]:.1f} kN\nat {t_ms[i]:.2f} ms", (t_ms[i], q[i]), xytext=(12, -18),
+               textcoords="offset points", fontsize=8, va="top")  # fmt: skip
+    z.set_xlim(t_ms[win][0], t_ms[win][-1])
+    z.set_ylim(0, q.max() * 1.08)
+    z.set_xlabel("time [ms]")
+    z.set_ylabel("contact force [kN]")
+    _legend_above(z)
+    d = axes[1, 0]
+    d.plot(t_ms, s["zw"] * 1e3, label="wheel")
+    d.plot(t_ms, s["rail"] * 1e3, label="rail under wheel")
+    d.plot(t_ms, s["zc"] * 1e3, label="carbody")
+    d.set_ylabel("displacement, down + [mm]")
+    d.set_xlabel("time [ms]")
+    _legend_above(d)
+    f = axes[1, 1]
+    f.plot(t_ms, s["friction"] / 1e3, label="dry friction")
+    f.plot(t_ms, s["elastic"] / 1e3, label="elastic k(zc - zw)")
+    f.set_ylabel("suspension force [kN]")
+    f.set_xlabel("time [ms]")
+    _legend_above(f)
     m = result.metrics
     fig.suptitle(
-        f"{result.wagon.name}, {m['speed_km_h']:.0f} km/h, flat {result.flat.depth * 1e3:g} x "
-        f"{result.flat.length * 1e3:g} mm, {result.contact.law} contact"
+        f"{result.wagon.name}, {m['speed_km_h']:.0f} km/h, flat {result.flat.depth * 1e3:g} mm deep x "
+        f"{result.flat.length * 1e3:g} mm long, {result.contact.law} contact: "
+        f"peak {m['contact_force_max_N'] / 1e3:.1f} kN"
     )
     fig.tight_layout()
     return fig
@@ -132,68 +168,192 @@ def figure_speed(
     return fig
 
 
-DEFAULT_STUDY_METRICS = ("dynamic_force_max", "carbody_acceleration_max", "contact_loss_time")
+DEFAULT_STUDY_METRICS = ("contact_force_max", "dynamic_force_max", "carbody_acceleration_max", "contact_loss_longest")
+#: most curves that one legend lists; beyond, a colour map with a colour bar, or small multiples
+MAX_LEGEND = 12
 
 
-def plot_study(ds: Any, out_dir: Any, stem: str = "study", metrics: Any = None) -> list[Any]:
-    """Figures of a parameter study (:func:`wheelflat.sweep.run_sweep`); returns the PNG paths.
+def _scale(var: Any) -> tuple[float, str]:
+    """Display factor and unit of a study variable: kN for forces, ms for times."""
+    unit = var.attrs.get("units", "")
+    return {"N": (1e-3, "kN"), "s": (1e3, "ms")}.get(unit, (1.0, "" if unit == "1" else unit))
 
-    For each metric: the metric against speed, one curve per combination of the other swept axes (the
-    paper's Fig. 8 style); and, when exactly two axes are swept, a heat map over them.
+
+def _axis_label(ds: Any, dim: str) -> str:
+    unit = ds[dim].attrs.get("units", "")
+    name = ds[dim].attrs.get("long_name", dim)
+    return f"{name} [{unit}]" if unit and unit != "1" else name
+
+
+def _positions(values: np.ndarray) -> tuple[np.ndarray, list[str] | None]:
+    """Where the values of an axis go on a plot: themselves when numeric and evenly spaced, else equal cells
+    0, 1, ... labelled with the values (categories, and uneven numbers in a heat map)."""
+    if values.dtype.kind in "OUS":
+        return np.arange(values.size, dtype=float), [str(v) for v in values]
+    steps = np.diff(values.astype(float))
+    if values.size > 1 and np.allclose(steps, steps[0], rtol=1e-6):
+        return values.astype(float), None
+    return np.arange(values.size, dtype=float), [f"{v:g}" for v in values]
+
+
+def _fixed(ds: Any) -> str:
+    """The study's axes of one value, for a subtitle."""
+    parts = []
+    for d in ds.dims:
+        if ds.sizes[d] == 1:
+            v = ds[d].values[0]
+            unit = ds[d].attrs.get("units", "")
+            parts.append(f"{d} = {v:g} {unit}".strip() if isinstance(v, float | np.floating) else f"{d} = {v}")
+    return ", ".join(parts)
+
+
+def _resolve_axis(ds: Any, x: str | None, swept: list[str]) -> str:
+    from .params import ParameterError
+
+    if x is None:
+        return "speed" if "speed" in swept else swept[0]
+    dim = x.replace(".", "_")
+    if dim not in ds.dims:
+        from .sweep import dimension_name
+        from .sweepspec import canonical_parameter
+
+        try:
+            dim = dimension_name(canonical_parameter(x))
+        except ParameterError:
+            pass
+    if dim not in swept:
+        raise ParameterError(f"--x {x}: not a swept axis of the study; it sweeps {', '.join(swept)}")
+    return dim
+
+
+def study_figures(ds: Any, metrics: Any = None, x: str | None = None, thresholds: Any = None) -> list[tuple[str, Any]]:
+    """Figures of a parameter study (:func:`wheelflat.sweep.run_sweep`), as ``(file suffix, figure)`` pairs.
+
+    For each metric: the metric against the swept axis ``x`` (default speed), one curve per combination of
+    the other swept axes (a legend up to :data:`MAX_LEGEND` curves; beyond, a colour map with a colour bar
+    for one other numeric axis, else one panel per value of the first other axis); and, when exactly two
+    axes are swept, a heat map over them, each cell labelled with its value. ``thresholds`` are drawn as
+    horizontal lines (line plots) or contours (heat maps), in the plot's unit (kN for forces, ms for times).
+    Metrics are named by their study variable or their JSON key (``contact_force_max`` or
+    ``contact_force_max_N``).
     """
-    from pathlib import Path
+    from .metrics import study_variable
+    from .params import ParameterError
 
     plt = _pyplot()
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    names = list(metrics) if metrics else [m for m in DEFAULT_STUDY_METRICS if m in ds]
+    names = [study_variable(m) for m in metrics] if metrics else [m for m in DEFAULT_STUDY_METRICS if m in ds]
     unknown = [m for m in names if m not in ds.data_vars]
     if unknown:
-        from .params import ParameterError
-
         raise ParameterError(f"unknown metric(s) {unknown}; the study has {sorted(ds.data_vars)}")
-    swept = [d for d in ds.dims if ds.sizes[d] > 1]
-    paths = []
-    for name in names:
-        var = ds[name]
-        scale, unit = (1e-3, "kN") if var.attrs.get("units") == "N" else (1.0, var.attrs.get("units", ""))
-        if "speed" in swept:
-            fig, ax = plt.subplots(figsize=(8, 5))
-            others = [d for d in swept if d != "speed"]
-            flat = var.squeeze(drop=False)
-            if others:
-                stacked = flat.stack(curve=others).transpose("speed", "curve")
-                curves = stacked.sizes["curve"]
-                for j in range(min(curves, 40)):
-                    sel = stacked.isel(curve=j)
-                    label = ", ".join(f"{d} = {sel[d].values} {ds[d].attrs.get('units', '')}".strip() for d in others)
-                    ax.plot(ds["speed"], sel.values.ravel() * scale, "-o", ms=3, label=label)
-                if curves <= 12:
-                    ax.legend(fontsize=7)
-            else:
-                ax.plot(ds["speed"], flat.values.ravel() * scale, "-o")
-            ax.set_xlabel("speed [km/h]")
-            ax.set_ylabel(f"{var.attrs.get('long_name', name)} [{unit}]")
-            ax.grid(alpha=0.3)
-            path = out / f"{stem}_{name}_vs_speed.png"
-            save_figure(fig, path)
-            paths.append(path)
-        if len(swept) == 2:
-            y, x = swept
-            fig, ax = plt.subplots(figsize=(7, 5))
-            grid = var.squeeze().transpose(y, x)
-            mesh = ax.pcolormesh(ds[x].values, np.arange(ds.sizes[y]) if ds[y].dtype.kind in "OUS" else ds[y].values,
-                                 grid.values * scale, shading="nearest")  # fmt: skip
-            if ds[y].dtype.kind in "OUS":
-                ax.set_yticks(np.arange(ds.sizes[y]), [str(v) for v in ds[y].values])
-            fig.colorbar(mesh, ax=ax, label=f"{var.attrs.get('long_name', name)} [{unit}]")
-            ax.set_xlabel(f"{x} [{ds[x].attrs.get('units', '')}]")
-            ax.set_ylabel(f"{y} [{ds[y].attrs.get('units', '')}]")
-            path = out / f"{stem}_{name}_map.png"
-            save_figure(fig, path)
-            paths.append(path)
-    if not paths:
-        from .params import ParameterError
-
+    swept = [str(d) for d in ds.dims if ds.sizes[d] > 1]
+    if not swept:
         raise ParameterError("the study sweeps no axis with more than one value: nothing to plot")
+    xdim = _resolve_axis(ds, x, swept)
+    others = [d for d in swept if d != xdim]
+    fixed = _fixed(ds)
+    lines = list(thresholds or [])
+    out = []
+    for name in names:
+        var = ds[name].squeeze(drop=True)
+        scale, unit = _scale(ds[name])
+        ylabel = f"{ds[name].attrs.get('long_name', name)}" + (f" [{unit}]" if unit else "")
+        xpos, xlabels = _positions(ds[xdim].values)
+        stacked = var.stack(curve=others).transpose(xdim, "curve") if others else var.expand_dims("curve", -1)
+        n_curves = stacked.sizes["curve"]
+        numeric_other = len(others) == 1 and ds[others[0]].dtype.kind in "fiu"
+        panels: list[tuple[str, Any]] = [("", stacked)]
+        if n_curves > MAX_LEGEND and not numeric_other:
+            first = others[0]
+            panels = [(f"{first} = {v}", var.sel({first: v}).squeeze(drop=True)) for v in ds[first].values]
+            rest = others[1:]
+            panels = [(t, p.stack(curve=rest).transpose(xdim, "curve") if rest else p.expand_dims("curve", -1))
+                      for t, p in panels]  # fmt: skip
+        ncols = min(len(panels), 3)
+        nrows = -(-len(panels) // ncols)
+        fig, axes = plt.subplots(nrows, ncols, figsize=(5.2 * ncols + 2.5, 4.2 * nrows), squeeze=False,
+                                 sharex=True, sharey=True)  # fmt: skip
+        for ax, (title, block) in zip(axes.flat, panels, strict=False):
+            k = block.sizes["curve"]
+            colours = plt.get_cmap("viridis")(np.linspace(0, 0.9, k)) if k > MAX_LEGEND else [None] * k
+            for j in range(k):
+                sel = block.isel(curve=j)
+                label = None
+                if "curve" in sel.coords and k <= MAX_LEGEND and others:
+                    label = ", ".join(f"{d} = {sel[d].values}" for d in others if d in sel.coords)
+                ax.plot(xpos, sel.values.ravel() * scale, "-o", ms=3, color=colours[j], label=label)
+            if k > MAX_LEGEND and numeric_other:
+                vals = ds[others[0]].values.astype(float)
+                sm = plt.cm.ScalarMappable(cmap="viridis", norm=plt.Normalize(vals.min(), vals.max()))
+                fig.colorbar(sm, ax=ax, label=_axis_label(ds, others[0]))
+            for value in lines:
+                ax.axhline(value, color="C3", ls="--", lw=1.0, label=f"threshold {value:g} {unit}".strip())
+            if title:
+                ax.set_title(title, fontsize=9)
+            if xlabels is not None:
+                ax.set_xticks(xpos, xlabels)
+            ax.grid(alpha=0.3)
+            handles, _ = ax.get_legend_handles_labels()
+            if handles and k <= MAX_LEGEND:
+                ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), frameon=False)
+        for ax in axes.flat[len(panels) :]:
+            ax.set_visible(False)
+        for ax in axes[-1, :]:
+            ax.set_xlabel(_axis_label(ds, xdim))
+        for ax in axes[:, 0]:
+            ax.set_ylabel(ylabel)
+        long_name = ds[name].attrs.get("long_name", name)
+        fig.suptitle(f"{long_name} against {ds[xdim].attrs.get('long_name', xdim)}" + (f"\n({fixed})" if fixed else ""))
+        fig.tight_layout()
+        out.append((f"{name}_vs_{xdim}", fig))
+        if len(swept) == 2:
+            out.append((f"{name}_map", _heat_map(ds, name, xdim, others[0], scale, unit, lines, fixed)))
+    return out
+
+
+def _heat_map(ds: Any, name: str, xdim: str, ydim: str, scale: float, unit: str, lines: list[float],
+              fixed: str) -> Any:  # fmt: skip
+    """A heat map of ``name`` over two swept axes, one equal cell per value where the values are uneven."""
+    plt = _pyplot()
+    grid = ds[name].squeeze(drop=True).transpose(ydim, xdim).values * scale
+    xpos, xlabels = _positions(ds[xdim].values)
+    ypos, ylabels = _positions(ds[ydim].values)
+    fig, ax = plt.subplots(figsize=(8, 5.5))
+    mesh = ax.pcolormesh(xpos, ypos, grid, shading="nearest", cmap="viridis")
+    long_name = ds[name].attrs.get("long_name", name)
+    fig.colorbar(mesh, ax=ax, label=f"{long_name}" + (f" [{unit}]" if unit else ""))
+    if grid.size <= 120:
+        finite = grid[np.isfinite(grid)]
+        mid = 0.5 * (finite.min() + finite.max()) if finite.size else 0.0
+        for (iy, ix), v in np.ndenumerate(grid):
+            ax.text(xpos[ix], ypos[iy], f"{v:.3g}", ha="center", va="center", fontsize=7,
+                    color="k" if v > mid else "w")  # fmt: skip
+    if lines and xlabels is None and ylabels is None and np.isfinite(grid).all():
+        cs = ax.contour(xpos, ypos, grid, levels=sorted(lines), colors="C3", linewidths=1.2)
+        ax.clabel(cs, fmt=lambda v: f"{v:g} {unit}", fontsize=7)
+    if xlabels is not None:
+        ax.set_xticks(xpos, xlabels)
+    if ylabels is not None:
+        ax.set_yticks(ypos, ylabels)
+    ax.set_xlabel(_axis_label(ds, xdim))
+    ax.set_ylabel(_axis_label(ds, ydim))
+    names = (ds[d].attrs.get("long_name", d) for d in (xdim, ydim))
+    ax.set_title(f"{long_name} over {' and '.join(names)}" + (f"\n({fixed})" if fixed else ""), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_study(ds: Any, out_dir: Any, stem: str = "study", metrics: Any = None, x: str | None = None,
+               thresholds: Any = None) -> list[Any]:  # fmt: skip
+    """Write the figures of :func:`study_figures` as ``<stem>_<metric>_vs_<axis>.png`` and
+    ``<stem>_<metric>_map.png`` in ``out_dir``; returns the paths."""
+    from pathlib import Path
+
+    figures = study_figures(ds, metrics=metrics, x=x, thresholds=thresholds)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for suffix, fig in figures:
+        path = out / f"{stem}_{suffix}.png"
+        save_figure(fig, path)
+        paths.append(path)
     return paths

@@ -202,6 +202,8 @@ def reproduce(
             "dynamic_force_max [N]": [m["dynamic_force_max_N"] for m in sweep_metrics],
             "contact_force_max [N]": [m["contact_force_max_N"] for m in sweep_metrics],
             "contact_loss_time [s]": [m["contact_loss_time_s"] for m in sweep_metrics],
+            "contact_loss_longest [s]": [m["contact_loss_longest_s"] for m in sweep_metrics],
+            "contact_loss_count": [m["contact_loss_count"] for m in sweep_metrics],
             "suspension_slipped": [m["suspension_slipped"] for m in sweep_metrics],
             "stick_to_slip_transitions": [m["stick_to_slip_transitions"] for m in sweep_metrics],
         }
@@ -278,7 +280,7 @@ def _summary(
             "kH, empty (Eqs. 9-10)",
             f"{PAPER['kH_empty_MN_m']} MN/m",
             f"{kh_e:.2f} MN/m",
-            "the printed value belongs to Mc = 2600 kg, not 2100 kg (NOTES item 2); we use Eqs. (9)-(10). "
+            "the printed value belongs to Mc = 2600 kg, not 2100 kg (docs/paper.md, note 2); we use Eqs. (9)-(10). "
             f"With the printed kH the empty wagon at 120 km/h gives a peak of "
             f"{m['empty_printed_kH']['contact_force_max_N'] * kN:.1f} kN instead of "
             f"{empty['contact_force_max [N]'].iloc[-1] * kN:.1f} kN",
@@ -294,7 +296,8 @@ def _summary(
             "peak Q, e = 0.4 mm (Fig. 7b)",
             f"{PAPER['peak_e04_kN']:.0f} kN, contact lost",
             f"{m['e04']['contact_force_max_N'] * kN:.1f} kN (Hertz: {m['e04h']['contact_force_max_N'] * kN:.1f} kN), "
-            f"contact lost for {m['e04']['contact_loss_time_s'] * 1e3:.2f} ms",
+            f"contact lost {m['e04']['contact_loss_count']} times in {m['e04']['flat_passages']} impacts, "
+            f"longest {m['e04']['contact_loss_longest_s'] * 1e3:.2f} ms",
             f"{_pct(m['e04']['contact_force_max_N'] * kN, PAPER['peak_e04_kN'])} (linear); loss of contact reproduced",
         ),
         (
@@ -379,7 +382,7 @@ def _summary(
             if solver == "reference"
             else "kept as exact near weights plus a fitted exponential tail (kernel.py); "
         )
-        + "E = 210 GPa (NOTES item 1), g = 10 m/s^2, kH from Eqs. (9)-(10) unless stated, flat 2l = 60 mm. "
+        + "E = 210 GPa (docs/paper.md, note 1), g = 10 m/s^2, kH from Eqs. (9)-(10) unless stated, flat 2l = 60 mm. "
         f"Windows: two revolutions (Fig. 5: {FIG5_REVOLUTIONS}, the first rotation and a half up to the second flat). "
         "Contact force linearised (Eq. 8) unless stated.",
         "",
@@ -417,7 +420,7 @@ def _summary(
         "on), which caps its force; we have not isolated why it is higher below, and found no reading of "
         "the paper's parameters that changes it.",
         "* **Friction coefficients**: printed as 0.33 kinetic / 0.30 static. Stick is kept while the demand is "
-        "at most max(mu_s, mu_c) N (NOTES item 6), which converges with the time step.",
+        "at most max(mu_s, mu_c) N (docs/paper.md, note 6), which converges with the time step.",
         "",
         "Files: fig4-fig8 .png with the data behind each in .csv; reproduce.json holds the settings.",
         "",

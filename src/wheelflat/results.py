@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -12,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import __version__
+from .metrics import METRICS, WINDOW_TOLERANCE, Passages
 from .params import Contact, Flat, SolverSettings, Track, Wagon
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -35,19 +37,10 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "stuck": ("suspension locked (1) or slipping (0)", "1"),
 }
 
-#: metric name -> (description, unit)
-METRICS: dict[str, tuple[str, str]] = {
-    "contact_force_max_N": ("largest contact force", "N"),
-    "contact_force_min_N": ("smallest contact force", "N"),
-    "dynamic_force_max_N": ("largest dynamic contact force Q - Qo", "N"),
-    "static_load_N": ("static wheel load Qo", "N"),
-    "contact_stiffness_N_m": ("linearised contact stiffness kH, Eq. (9)", "N/m"),
-    "contact_loss_time_s": ("total time without contact (Q = 0)", "s"),
-    "carbody_acceleration_max_m_s2": ("largest |carbody acceleration|", "m/s^2"),
-    "suspension_slipped": ("whether the suspension slipped at any time", "-"),
-    "stick_to_slip_transitions": ("number of stick -> slip transitions", "-"),
-    "speed_km_h": ("running speed", "km/h"),
-}
+#: a file larger than this is announced by a warning before it is written [bytes]
+LARGE_FILE = 200e6
+#: characters a value takes in the CSV, "%.9g" and a comma, on average (measured on runs: 13-17) [bytes]
+CSV_BYTES_PER_VALUE = 16
 
 
 def _write_atomic(path: Path, write: Any) -> None:
@@ -91,7 +84,7 @@ class Result:
     series : time series on ``series["t"]`` [s], see :data:`VARIABLES` for names and units; empty
         for a metrics-only run
     solver : name of the solver that produced it
-    accumulated : the solver's own metrics of a metrics-only run (None when there are series)
+    accumulated : the metrics the solver accumulated during its march (:mod:`wheelflat.metrics`)
     """
 
     wagon: Wagon
@@ -107,23 +100,11 @@ class Result:
 
     @property
     def metrics(self) -> dict[str, Any]:
-        """Summary numbers of the run, keyed as in :data:`METRICS` (SI units, key names carry them)."""
-        if self.series:
-            s = self.series
-            stuck = s["stuck"].astype(bool)
-            m = {
-                "contact_force_max_N": float(np.max(s["Q"])),
-                "contact_force_min_N": float(np.min(s["Q"])),
-                "dynamic_force_max_N": float(np.max(s["dQ"])),
-                "contact_loss_time_s": float(np.count_nonzero(s["Q"] == 0.0) * self.settings.dt),
-                "carbody_acceleration_max_m_s2": float(np.max(np.abs(s["ac"]))),
-                "suspension_slipped": bool(not np.all(stuck)),
-                "stick_to_slip_transitions": int(np.count_nonzero(stuck[:-1] & ~stuck[1:])),
-            }
-        elif self.accumulated is not None:
-            m = dict(self.accumulated)
-        else:
-            raise ValueError("result has neither series nor metrics")
+        """Summary numbers of the run, keyed as :data:`wheelflat.metrics.METRICS` (SI units, key names carry
+        them; per-impact values are None where the window holds no complete passage of the flat)."""
+        if self.accumulated is None:
+            raise ValueError("result has no metrics")
+        m = dict(self.accumulated)
         order = list(METRICS)
         m |= {
             "static_load_N": float(self.wagon.static_load),
@@ -165,7 +146,7 @@ class Result:
             "parameters_json": json.dumps(self.provenance()),
         }
         for key, value in self.metrics.items():
-            attrs[f"metric_{key}"] = int(value) if isinstance(value, bool) else value
+            attrs[f"metric_{key}"] = int(value) if isinstance(value, bool) else (np.nan if value is None else value)
         coords = {"t": ("t", self.series["t"], {"long_name": "time", "units": "s"})}
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -177,24 +158,34 @@ class Result:
         cols = {f"{n} [{VARIABLES[n][1]}]": self.series[n] for n in VARIABLES}
         return pd.DataFrame(cols, index=pd.Index(self.series["t"], name="t [s]"))
 
-    def save(self, out_dir: str | Path, stem: str = "run") -> list[Path]:
-        """Write ``stem.nc`` (netCDF), ``stem.csv`` and ``stem.json`` (metrics + provenance), all or none.
+    def save(self, out_dir: str | Path, stem: str = "run", csv: bool = False) -> list[Path]:
+        """Write ``stem.nc`` (netCDF) and ``stem.json`` (metrics + parameters), and ``stem.csv`` with
+        ``csv=True``, all or none. A warning comes first when a file would be over :data:`LARGE_FILE` bytes.
 
         Returns the paths written.
         """
         out = Path(out_dir)
-        paths = [out / f"{stem}.nc", out / f"{stem}.csv", out / f"{stem}.json"]
+        self._need_series()
+        rows = self.series["t"].size
+        sizes = {"nc": rows * (len(VARIABLES) + 1) * 8, "csv": rows * (len(VARIABLES) + 1) * CSV_BYTES_PER_VALUE}
+        for ext in ("nc", "csv") if csv else ("nc",):
+            if sizes[ext] > LARGE_FILE:
+                warnings.warn(
+                    f"{stem}.{ext} will take about {sizes[ext] / 1e6:,.0f} MB ({rows:,} time steps); "
+                    "--metrics-only keeps only the metrics",
+                    stacklevel=2,
+                )
         ds = self.to_dataset()
-        df = self.to_dataframe()
-        doc = {"metrics": self.metrics, "provenance": self.provenance()}
-        _write_atomic_many(
-            [
-                (paths[0], lambda p: ds.to_netcdf(p)),
-                (paths[1], lambda p: df.to_csv(p, float_format="%.9g")),
-                (paths[2], lambda p: p.write_text(json.dumps(doc, indent=2) + "\n")),
-            ]
-        )
-        return paths
+        doc = {"metrics": self.metrics, "parameters": self.provenance()}
+        items = [
+            (out / f"{stem}.nc", lambda p: ds.to_netcdf(p)),
+            (out / f"{stem}.json", lambda p: p.write_text(json.dumps(doc, indent=2) + "\n")),
+        ]
+        if csv:
+            df = self.to_dataframe()
+            items.append((out / f"{stem}.csv", lambda p: df.to_csv(p, float_format="%.9g")))
+        _write_atomic_many(items)
+        return [path for path, _ in items]
 
     def plot(self, ax: Any = None) -> Any:
         """Plot the contact force, displacements and suspension forces against time.
@@ -208,21 +199,56 @@ class Result:
         return plot_result(self, ax=ax)
 
     def summary(self) -> str:
-        """A few lines for people: the case and its metrics in kN, km/h, mm."""
+        """A few lines for people: the case and its metrics in kN, km/h, mm, ms."""
         m = self.metrics
+        law = (
+            f"linear contact (kH = {self.contact_stiffness / 1e6:.2f} MN/m)"
+            if self.contact.law == "linear"
+            else f"Hertz contact (CH = {self.contact.hertz_constant:.4g} N/m^1.5)"
+        )
+        loss = "none"
+        if m["contact_loss_count"]:
+            loss = (
+                f"{m['contact_loss_count']} losses, longest {m['contact_loss_longest_s'] * 1e3:.3f} ms "
+                f"(total over the window {m['contact_loss_time_s'] * 1e3:.3f} ms)"
+            )
         lines = [
             f"wagon {self.wagon.name}, track {self.track.name}, {m['speed_km_h']:.0f} km/h, "
-            f"flat {self.flat.depth * 1e3:g} mm deep x {self.flat.length * 1e3:g} mm long, "
-            f"{self.contact.law} contact (kH = {self.contact_stiffness / 1e6:.2f} MN/m), "
+            f"flat {self.flat.depth * 1e3:g} mm deep x {self.flat.length * 1e3:g} mm long, {law}, "
             f"dt = {self.settings.dt * 1e6:g} us, {self.settings.revolutions:g} revolutions",
+        ]
+        if m["flat_passages"] == 0:
+            lines.append(
+                f"  NO IMPACT: the window of {self.settings.revolutions:g} revolutions holds no complete passage of "
+                f"the flat (the first ends at {self.passages().xi_plus:.3f} rev); the values below are not an "
+                "impact's"
+            )
+        lines += [
             f"  static load        {m['static_load_N'] / 1e3:9.2f} kN",
             f"  peak contact force {m['contact_force_max_N'] / 1e3:9.2f} kN "
             f"({m['contact_force_max_N'] / m['static_load_N']:.2f} x static)",
             f"  min contact force  {m['contact_force_min_N'] / 1e3:9.2f} kN",
             f"  peak dynamic force {m['dynamic_force_max_N'] / 1e3:9.2f} kN",
-            f"  loss of contact    {m['contact_loss_time_s'] * 1e3:9.3f} ms",
+            f"  loss of contact    {loss}",
             f"  carbody accel. max {m['carbody_acceleration_max_m_s2']:9.3f} m/s^2",
             f"  suspension         {'slipped' if m['suspension_slipped'] else 'stayed locked'}"
             f" ({m['stick_to_slip_transitions']} stick->slip transitions)",
         ]
+        if m["flat_passages"] > 1:
+            first_q, last_q = m["contact_force_max_first_impact_N"], m["contact_force_max_last_impact_N"]
+            first_a = m["carbody_acceleration_max_first_impact_m_s2"]
+            last_a = m["carbody_acceleration_max_last_impact_m_s2"]
+            lines.append(
+                f"  per impact         {m['flat_passages']} impacts; first / last: peak force {first_q / 1e3:.2f} / "
+                f"{last_q / 1e3:.2f} kN, carbody accel. {first_a:.3f} / {last_a:.3f} m/s^2"
+            )
+            if m["window_dependent"]:
+                lines.append(
+                    f"  WINDOW-DEPENDENT: the last impact differs from the first by more than "
+                    f"{WINDOW_TOLERANCE:.0%}; the maxima above depend on the window (run more revolutions)"
+                )
         return "\n".join(lines)
+
+    def passages(self) -> Passages:
+        """Where the flat meets the rail in this run's window."""
+        return Passages.of(self.wagon.wheel_radius, self.flat.length, self.settings.revolutions)

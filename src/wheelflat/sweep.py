@@ -37,28 +37,17 @@ from .cluster import checked_start_method, connect, heap_frozen, import_in_backg
 from .contact import linear_stiffness
 from .fast import solve_fast
 from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
+from .metrics import METRICS
 from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
-from .results import METRICS, _write_atomic
-from .solver import window_steps
+from .registry import lookup
+from .results import _write_atomic
+from .solver import MARCH_VERSION, window_steps
 from .sweepspec import BASIC_AXES, SweepSpec, canonical_parameter
 
-#: metric key -> dataset variable name (CF style: the unit goes in the attributes)
-VARIABLE_NAMES = {
-    "contact_force_max_N": "contact_force_max",
-    "contact_force_min_N": "contact_force_min",
-    "dynamic_force_max_N": "dynamic_force_max",
-    "static_load_N": "static_load",
-    "contact_stiffness_N_m": "contact_stiffness",
-    "contact_loss_time_s": "contact_loss_time",
-    "carbody_acceleration_max_m_s2": "carbody_acceleration_max",
-    "suspension_slipped": "suspension_slipped",
-    "stick_to_slip_transitions": "stick_to_slip_transitions",
-}  # every metric but speed_km_h, which is an axis of the study
 # a worker's share of a study's time steps is cut into about this many batches: fewer tasks cost less Dask
 # traffic (16 gave a 1,000-case study about 0.1 s more wall time on 2 workers than 4-11 did), more keep the
 # end balanced and lose less work to an interrupt
 BATCHES_PER_WORKER = 8
-UNITS = {"N": "N", "N/m": "N m-1", "s": "s", "m/s^2": "m s-2", "km/h": "km h-1", "-": "1"}
 
 
 def dimension_name(axis: str) -> str:
@@ -73,13 +62,19 @@ def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track
         "track": _preset("track", spec.track),
         "contact": _shared(Contact(law=case["contact"])),
     }
-    changes: dict[str, dict[str, float]] = defaultdict(dict)
+    changes: dict[str, dict[str, Any]] = defaultdict(dict)
+    for name, value in spec.base.items():  # a parameter file's fixed values, then the case's axes
+        group, _, fld = name.partition(".")
+        changes[group][fld] = value
     for name, value in case.items():
         if name not in BASIC_AXES:
             group, fld = canonical_parameter(name).split(".")
             changes[group][fld] = value
     for group, ch in changes.items():
-        groups[group] = _shared(groups[group].replace(**ch))
+        if group == "contact":
+            groups[group] = _shared(Contact(law=case["contact"], **ch))
+        else:
+            groups[group] = _shared(groups[group].replace(**ch))
     flat = _shared(Flat(depth=case["flat_depth"] * 1e-3, length=case["flat_length"] * 1e-3))
     return groups["wagon"], groups["track"], groups["contact"], flat, case["speed"] / 3.6
 
@@ -104,7 +99,7 @@ def case_key(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: fl
     doc = (
         f'{{"contact": {_json_of(contact, ())}, "flat": {_json_of(flat, ())}, "settings": {_json_of(s, ())}, '
         f'"speed": {json.dumps(float(speed).hex())}, "track": {_json_of(track, ("source", "name"))}, '
-        f'"v": {json.dumps([__version__, KERNEL_VERSION])}, "wagon": {_json_of(wagon, ("source",))}}}'
+        f'"v": {json.dumps([__version__, KERNEL_VERSION, MARCH_VERSION])}, "wagon": {_json_of(wagon, ("source",))}}}'
     )
     return hashlib.sha256(doc.encode()).hexdigest()[:32]
 
@@ -140,6 +135,10 @@ def batch_task(items: list[tuple[str, Wagon, Track, Contact, Flat, float]], sett
     return out
 
 
+#: the metrics every stored case must have (a store written by another version may lack some)
+STORED_METRICS = {key for key, m in METRICS.items() if m.variable is not None}
+
+
 class CaseStore:
     """Append-only JSON-lines file of finished cases, next to the study's output.
 
@@ -163,7 +162,8 @@ class CaseStore:
                 for line in f:
                     try:
                         rec = json.loads(line)
-                        done[rec["key"]] = rec["metrics"]
+                        if isinstance(rec["metrics"], dict) and STORED_METRICS <= rec["metrics"].keys():
+                            done[rec["key"]] = rec["metrics"]  # else a record of other metrics: computed anew
                     except (json.JSONDecodeError, KeyError, TypeError):
                         continue
         self.done = dict(done)
@@ -301,7 +301,7 @@ def run_sweep(
         write_dataset(ds, out)
         if csv:
             csv_path = out.with_suffix(".csv")
-            df = ds.drop_vars([v for v in ds.data_vars if ds[v].ndim == 0]).to_dataframe()
+            df = study_frame(ds)
             _write_atomic(csv_path, lambda p: df.to_csv(p, float_format="%.9g"))
             files.append(str(csv_path))
     return SweepReport(len(cases), len(todo), reused, time.perf_counter() - t0, files)
@@ -404,18 +404,20 @@ def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) 
         values = np.array(spec.axes[axis], dtype=object if axis in ("wagon", "contact") else float)
         coords[dim] = (dim, values.astype(str) if values.dtype == object else values, attrs)
     data = {}
-    for key, name in VARIABLE_NAMES.items():
-        description, unit = METRICS[key]
-        values = np.array([done[k][key] for k in keys]).reshape(shape)
-        if key == "suspension_slipped":
+    for key, metric in METRICS.items():
+        if metric.variable is None:  # the speed: an axis of the study
+            continue
+        values = np.array([np.nan if done[k][key] is None else done[k][key] for k in keys]).reshape(shape)
+        if metric.kind == "bool":
             values = values.astype(np.int8)
-        elif key == "stick_to_slip_transitions":
+        elif metric.kind == "int":
             values = values.astype(np.int32)
-        attrs = {"long_name": description, "units": UNITS[unit]}
-        data[name] = (dims, values, attrs)
+        data[metric.variable] = (dims, values, {"long_name": metric.meaning, "units": metric.cf_unit})
+    first = {name: spec.axes[name][0] for name in BASIC_AXES}  # the base: no --set axis
     base = {
-        "track": presets.track(spec.track).to_dict(),
-        "wagons": {w: presets.wagon(w).to_dict() for w in spec.axes["wagon"]},
+        "track": case_parameters(spec, first)[1].to_dict(),
+        "wagons": {w: case_parameters(spec, first | {"wagon": w})[0].to_dict() for w in spec.axes["wagon"]},
+        "changes": spec.base,
     }
     attrs = {
         "title": "wheelflat parameter study",
@@ -430,15 +432,20 @@ def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) 
 
 
 def _si_unit(axis: str) -> str:
-    group, fld = canonical_parameter(axis).split(".")
-    units = {
-        "carbody_mass": "kg", "wheel_mass": "kg", "wheel_radius": "m", "suspension_stiffness": "N m-1",
-        "friction_static": "1", "friction_kinetic": "1", "gravity": "m s-2", "rail_modulus": "Pa",
-        "rail_inertia": "m4", "rail_mass": "kg m-1", "pad_stiffness": "N m-2", "pad_damping": "N s m-2",
-        "sleeper_mass": "kg m-1", "ballast_stiffness": "N m-2", "ballast_damping": "N s m-2",
-        "hertz_constant": "N m-1.5", "stiffness": "N m-1",
-    }  # fmt: skip
-    return units.get(fld, "")
+    return lookup(axis).cf_unit
+
+
+def study_frame(ds: Any) -> Any:
+    """The study as a pandas DataFrame for CSV: a row per case, every column named with its unit,
+    ``speed [km/h]``, ``contact_force_max [N]``."""
+
+    def label(name: str) -> str:
+        unit = ds[name].attrs.get("units", "")
+        return f"{name} [{unit}]" if unit not in ("", "1") else name
+
+    df = ds.drop_vars([v for v in ds.data_vars if ds[v].ndim == 0]).to_dataframe()
+    df.index = df.index.set_names([label(str(n)) for n in df.index.names])
+    return df.rename(columns={c: label(str(c)) for c in df.columns})
 
 
 def write_dataset(ds: Any, out: Path) -> None:

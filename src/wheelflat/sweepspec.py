@@ -9,13 +9,14 @@ from __future__ import annotations
 
 import itertools
 import math
-import tomllib
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from . import presets
-from .params import Contact, ParameterError, SolverSettings, Track, Wagon
+from .paramfile import Parameters, parse_tables, read_toml
+from .params import Contact, ParameterError, SolverSettings
+from .registry import lookup
 
 #: basic axes: name -> (long name, unit)
 BASIC_AXES: dict[str, tuple[str, str]] = {
@@ -26,43 +27,15 @@ BASIC_AXES: dict[str, tuple[str, str]] = {
     "contact": ("contact law", ""),
 }
 
-#: short names accepted by --set, per group
-ALIASES: dict[str, dict[str, str]] = {
-    "wagon": {
-        "Mc": "carbody_mass",
-        "Mw": "wheel_mass",
-        "R": "wheel_radius",
-        "k": "suspension_stiffness",
-        "mu_s": "friction_static",
-        "mu_c": "friction_kinetic",
-        "g": "gravity",
-    },
-    "track": {
-        "E": "rail_modulus",
-        "I": "rail_inertia",
-        "m": "rail_mass",
-        "kp": "pad_stiffness",
-        "cp": "pad_damping",
-        "ms": "sleeper_mass",
-        "kb": "ballast_stiffness",
-        "cb": "ballast_damping",
-    },
-    "contact": {"CH": "hertz_constant", "kH": "stiffness"},
-}
-GROUPS: dict[str, type] = {"wagon": Wagon, "track": Track, "contact": Contact}
 NOT_SCALAR = {"name", "source", "law"}
 
 
 def canonical_parameter(name: str) -> str:
     """``wagon.k`` -> ``wagon.suspension_stiffness``; raise for an unknown name."""
-    group, _, field_name = name.partition(".")
-    if group not in GROUPS or not field_name:
-        raise ParameterError(f"unknown sweep parameter {name!r}: use GROUP.NAME with GROUP one of {', '.join(GROUPS)}")
-    field_name = ALIASES[group].get(field_name, field_name)
-    known = [f.name for f in fields(GROUPS[group]) if f.name not in NOT_SCALAR]
-    if field_name not in known:
-        raise ParameterError(f"unknown sweep parameter {name!r}; {group} has {', '.join(known)}")
-    return f"{group}.{field_name}"
+    try:
+        return lookup(name).name
+    except ParameterError as e:
+        raise ParameterError(str(e).replace("unknown parameter", "unknown sweep parameter", 1)) from None
 
 
 def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
@@ -116,11 +89,14 @@ class SweepSpec:
     axes : name -> values, in order; basic axes (:data:`BASIC_AXES`, CLI units) then set parameters (SI)
     track : track preset name
     settings : solver settings for every case
+    base : fixed changes of every case, ``group.field`` -> value (SI; a parameter file's tables), applied
+        to the presets before the axes' values
     """
 
     axes: dict[str, list[Any]]
     track: str = "ballasted-concrete"
     settings: SolverSettings = SolverSettings()
+    base: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         for w in self.axes["wagon"]:
@@ -130,6 +106,10 @@ class SweepSpec:
             Contact(law=law)
         for name in self.axes:
             if name not in BASIC_AXES:
+                canonical_parameter(name)
+        for name in self.base:
+            group, _, fld = name.partition(".")
+            if fld not in ("name", "source"):
                 canonical_parameter(name)
 
     @property
@@ -146,7 +126,7 @@ class SweepSpec:
         return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*self.axes.values())]
 
     def to_dict(self) -> dict[str, Any]:
-        return {"axes": self.axes, "track": self.track, "settings": self.settings.to_dict()}
+        return {"axes": self.axes, "track": self.track, "settings": self.settings.to_dict(), "base": self.base}
 
 
 DEFAULTS: dict[str, list[Any]] = {
@@ -168,27 +148,43 @@ def build_spec(
 ) -> SweepSpec:
     """Combine a TOML sweep file with command-line options (options win).
 
-    The file has a ``[sweep]`` table with the basic axes as lists or range strings, an optional
-    ``[sweep.set]`` table of ``"group.name" = [values]``, optional ``track = "preset"`` and a ``[solver]``
-    table of :class:`SolverSettings` fields.
+    The file is a parameter file (:mod:`wheelflat.paramfile`: ``[wagon]``, ``[track]``, ``[contact]``,
+    ``[solver]``, whose values are fixed for every case) plus a ``[sweep]`` table with the basic axes as
+    lists or range strings and an optional ``[sweep.set]`` table of ``"group.name" = [values]``. A key in
+    the wrong place, or in none, is an error naming it and where it belongs.
     """
-    doc: dict[str, Any] = {}
-    if spec_file is not None:
-        try:
-            doc = tomllib.loads(Path(spec_file).read_text())
-        except OSError as e:
-            raise ParameterError(f"--spec {spec_file}: cannot read it ({e.strerror})") from None
-        except tomllib.TOMLDecodeError as e:
-            raise ParameterError(f"--spec {spec_file}: not valid TOML ({e})") from None
-    sweep = dict(doc.get("sweep", {}))
-    file_sets = dict(sweep.pop("set", {}))
-    unknown = set(sweep) - set(BASIC_AXES)
-    if unknown:
-        raise ParameterError(f"--spec {spec_file}: unknown sweep keys {sorted(unknown)}; known {list(BASIC_AXES)}")
+    doc = read_toml(spec_file) if spec_file is not None else {}
+    source = f"--spec {spec_file}"
+    base: Parameters = parse_tables(doc, source, allow={"sweep"})
+    sweep = doc.get("sweep", {})
+    if not isinstance(sweep, dict):
+        raise ParameterError(f"{source}: sweep must be a table [sweep], not {type(sweep).__name__}")
+    sweep = dict(sweep)
+    file_sets = sweep.pop("set", {})
+    if not isinstance(file_sets, dict):
+        raise ParameterError(f'{source}: [sweep] set must be a table [sweep.set] of "group.name" = [values]')
+    for key in sweep:
+        if key not in BASIC_AXES:
+            hint = f"known: {', '.join(BASIC_AXES)}"
+            try:
+                p = lookup(key) if "." in key else None
+            except ParameterError:
+                p = None
+            if p is not None:
+                hint = f'a parameter axis goes in [sweep.set] as "{p.name}" = [values]'
+            raise ParameterError(f"{source}: unknown key {key!r} in [sweep]; {hint}")
+    options = options or {}
+    if base.presets["wagon"] and (options.get("wagon") or "wagon" in sweep):
+        raise ParameterError(f"{source}: the wagon is given twice, by [wagon] preset and by the wagon axis")
+    if base.law and (options.get("contact") or "contact" in sweep):
+        raise ParameterError(f"{source}: the contact law is given twice, by [contact] law and by the contact axis")
+    defaults = DEFAULTS | {
+        k: [v] for k, v in (("wagon", base.presets["wagon"]), ("contact", base.law)) if v is not None
+    }
     axes: dict[str, list[Any]] = {}
     for name in BASIC_AXES:
-        given = (options or {}).get(name)
-        raw = given if given is not None else sweep.get(name, DEFAULTS[name])
+        given = options.get(name)
+        raw = given if given is not None else sweep.get(name, defaults[name])
         axes[name] = parse_values(name, raw)
     for name, raw in file_sets.items():
         axes[canonical_parameter(name)] = parse_values(name, raw)
@@ -197,9 +193,17 @@ def build_spec(
         if not eq:
             raise ParameterError(f"--set {item!r}: expected NAME=VALUES, e.g. wagon.k=2.0e6,2.57e6")
         axes[canonical_parameter(name.strip())] = parse_values(name.strip(), raw)
-    solver = {**doc.get("solver", {}), **(settings or {})}
+    fixed = {f"{g}.{k}": v for g, ch in base.changes.items() for k, v in ch.items()}
+    if "contact.stiffness" in axes or "contact.stiffness" in fixed:
+        if "hertz" in axes["contact"]:
+            raise ParameterError(
+                "contact.stiffness (kH) is the linear law's stiffness and does nothing for the hertz cases of the "
+                "contact axis: sweep the two laws separately"
+            )
+    solver = base.solver | (settings or {})
     try:
         s = SolverSettings(**solver)
     except TypeError as e:
         raise ParameterError(f"solver settings: {e}") from None
-    return SweepSpec(axes=axes, track=track or doc.get("track", "ballasted-concrete"), settings=s)
+    track_name = track or base.presets["track"] or "ballasted-concrete"
+    return SweepSpec(axes=axes, track=track_name, settings=s, base=fixed)

@@ -1,6 +1,6 @@
 """Infinite Euler-Bernoulli rail on pad / sleeper / ballast, seen from a load moving at speed V.
 
-Model (paper Eqs. 5-6 and 16-17, read as in NOTES item 3)::
+Model (paper Eqs. 5-6 and 16-17, read as in docs/paper.md, note 3)::
 
     EI w'''' + m w_tt + cp (w - ws)_t + kp (w - ws) = F(t) delta(x1 - V t)
     ms ws_tt + cb ws_t + kb ws + cp (ws - w)_t + kp (ws - w) = 0

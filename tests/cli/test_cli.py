@@ -71,7 +71,7 @@ def test_run_contact_stiffness_override_in_MN_per_m(capsys):
 
 
 def test_run_writes_dataset_and_plot(tmp_path, capsys):
-    assert main(["run", "--revolutions", "0.6", "--out", str(tmp_path), "--plot"]) == 0
+    assert main(["run", "--revolutions", "0.6", "--out", str(tmp_path), "--plot", "--csv"]) == 0
     assert "peak contact force" in capsys.readouterr().out
     for name in ("run.nc", "run.csv", "run.json", "run.png"):
         assert (tmp_path / name).stat().st_size > 0

@@ -11,7 +11,7 @@ from wheelflat.params import Contact, Flat
 
 
 def test_time_form_equals_profile_form():
-    # Eq. (13) is Eq. (12) with x0 = 2 pi R ({xi} - xi-) (NOTES, sign conventions): equal to rounding.
+    # Eq. (13) is Eq. (12) with x0 = 2 pi R ({xi} - xi-) (docs/paper.md, sign conventions): equal to rounding.
     flat, R, V = Flat(depth=0.4e-3, length=0.08), 0.46, 25.0
     t = np.linspace(0.0, 3 * 2 * np.pi * R / V, 200_001)
     xi = V * t / (2 * np.pi * R)
@@ -37,7 +37,7 @@ def test_contact_stiffness_of_paper_section_3():
     # Seed paper Sect. 3 prints kH = 1120.44 MN/m for the loaded wagon: Eqs. (9)-(10) with
     # Qo = 100 kN, CH = 11.86e10 N/m^1.5 give it to the printed digits.
     assert linear_stiffness(100e3, Contact()) / 1e6 == pytest.approx(1120.44, abs=0.01)
-    # Empty wagon: Qo = 27.5 kN gives 728.6 MN/m; the printed 770.34 MN/m is Qo = 32.5 kN (NOTES item 2).
+    # Empty wagon: Qo = 27.5 kN gives 728.6 MN/m; the printed 770.34 MN/m is Qo = 32.5 kN (docs/paper.md, note 2).
     assert linear_stiffness(27.5e3, Contact()) / 1e6 == pytest.approx(728.6, abs=0.1)
     assert linear_stiffness(32.5e3, Contact()) / 1e6 == pytest.approx(770.34, abs=0.01)
     assert linear_stiffness(27.5e3, Contact(stiffness=770.34e6)) == 770.34e6

@@ -107,10 +107,12 @@ def test_stick_limit_is_mu_times_suspension_load(loaded, factor, sticks):
 
 
 def test_mu_static_below_kinetic_is_warned_about(loaded, track):
+    # docs/paper.md note 6: a pair the user sets is warned about; the presets' printed pair is documented in
+    # their source instead (tests/cli/test_interfaces.py)
     from wheelflat.checks import check_run
     from wheelflat.params import Contact, Flat, SolverSettings
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        check_run(loaded, track, Contact(), Flat(), 33.3, SolverSettings())
-    assert any("friction_static" in str(w.message) for w in caught)
+        check_run(loaded.replace(friction_static=0.25), track, Contact(), Flat(), 33.3, SolverSettings())
+    assert any("friction_static = 0.25 is below" in str(w.message) for w in caught)

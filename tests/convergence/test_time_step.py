@@ -74,7 +74,7 @@ def test_peak_force_converges():
 
 
 def test_stick_slip_converges_with_time_step():
-    # NOTES item 6: with mu_s < mu_c the answer must converge as dt shrinks. The same number of
+    # docs/paper.md, note 6: with mu_s < mu_c the answer must converge as dt shrinks. The same number of
     # transitions at every step, and the spring deflection left after the slip (about 2 micrometres)
     # converges to the finest run. Its error is first order (measured orders 1.4, 1.0): the stick and
     # reversal events are located within a step only to first order in the positions.

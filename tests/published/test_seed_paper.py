@@ -1,4 +1,4 @@
-"""The seed paper's numbers and claims (Sect. 3, Figs. 5-8), as stated; see NOTES.md for its misprints."""
+"""The seed paper's numbers and claims (Sect. 3, Figs. 5-8), as stated; see docs/paper.md for its misprints."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ def test_fig7a_peak_contact_force_169_kN():
     # Fig. 7(a): loaded, 120 km/h, 2l = 60 mm, e = 0.2 mm: "a continuous time function with a maximum
     # value of 169 kN". Ours: 167.3 kN (-1.0 %). Tolerance 2 %: the paper quotes 3 digits and gives
     # neither its time step nor its discretisation of the Green's function (an independent
-    # implementation in NOTES.md also lands about 1 % off).
+    # implementation (docs/paper.md) also lands about 1 % off).
     m = _run("esx-loaded", 120.0).metrics
     assert m["contact_force_max_N"] == pytest.approx(169e3, rel=0.02)
     assert m["contact_loss_time_s"] == 0.0
@@ -27,7 +27,7 @@ def test_fig7a_peak_contact_force_169_kN():
 def test_fig7b_contact_is_lost_at_04_mm():
     # Fig. 7(b): "the contact between the wheel and rail is lost - contact force is null". The peak
     # (paper 273 kN) is NOT reproduced (ours 244 kN linear, 270 kN Hertz); see summary.md of
-    # `wheelflat reproduce` and NOTES.md. Only the claim is tested here.
+    # `wheelflat reproduce` and docs/paper.md. Only the claim is tested here.
     m = _run("esx-loaded", 120.0, 0.4, revolutions=0.6).metrics
     assert m["contact_force_min_N"] == 0.0 and m["contact_loss_time_s"] > 0.0
     assert m["contact_force_max_N"] > _run("esx-loaded", 120.0, 0.2, revolutions=0.6).metrics["contact_force_max_N"]

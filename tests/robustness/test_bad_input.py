@@ -123,8 +123,8 @@ def test_api_other_groups():
     soft = presets.track("ballasted-concrete").replace(
         rail_inertia=1e-6, rail_mass=120.0, pad_stiffness=1e6, ballast_stiffness=1e6
     )
-    with pytest.raises(ParameterError, match="critical speed"):
-        wheelflat.simulate(track=soft, speed=70.0, flat=Flat(depth=0.0))
+    with pytest.raises(ParameterError, match="critical speed"):  # 70 m/s said as such: past the km/h guard
+        wheelflat.simulate(track=soft, speed="70 m/s", flat=Flat(depth=0.0))
     with pytest.warns(UserWarning, match="critical speed"):
         wheelflat.simulate(track=soft, speed=50.0, flat=Flat(depth=0.0), revolutions=0.1, solver="reference")
     with pytest.raises(ParameterError, match="metrics_only"):
@@ -154,12 +154,12 @@ def test_non_finite_state_stops_the_run_naming_step_and_time(monkeypatch, tmp_pa
 
 def test_existing_results_are_kept_without_force(tmp_path, capsys):
     out = tmp_path / "o"
-    assert main(["run", "--revolutions", "0.3", "--out", str(out)]) == 0
-    before = (out / "run.csv").read_bytes()
-    assert main(["run", "--revolutions", "0.6", "--out", str(out)]) == 2
-    assert "--force" in capsys.readouterr().err and (out / "run.csv").read_bytes() == before
-    assert main(["run", "--revolutions", "0.6", "--out", str(out), "--force"]) == 0
-    assert (out / "run.csv").read_bytes() != before
+    assert main(["run", "--revolutions", "0.6", "--out", str(out)]) == 0
+    before = (out / "run.json").read_bytes()
+    assert main(["run", "--revolutions", "0.7", "--out", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err and (out / "run.json").read_bytes() == before
+    assert main(["run", "--revolutions", "0.7", "--out", str(out), "--force"]) == 0
+    assert (out / "run.json").read_bytes() != before
     (tmp_path / "figs").mkdir()
     (tmp_path / "figs" / "summary.md").write_text("mine")
     assert main(["reproduce", "--out", str(tmp_path / "figs")]) == 2
@@ -170,11 +170,13 @@ def test_settings_types(tmp_path):
     with pytest.raises(ParameterError, match="whole number"):
         SolverSettings(wavenumbers=640.5)  # type: ignore[arg-type]
     f = tmp_path / "s.toml"
-    f.write_text('[solver]\ndt = "1e-5"\n')
+    f.write_text('[solver]\ndt = "fast"\n')
     from wheelflat.sweepspec import build_spec
 
-    with pytest.raises(ParameterError, match="solver.dt = '1e-5' is not a number"):
+    with pytest.raises(ParameterError, match="solver.dt = 'fast' is not a number"):
         build_spec(spec_file=f)
+    f.write_text('[solver]\ndt = "10 us"\n')  # a value with its unit, SI-prefixed (u = micro)
+    assert build_spec(spec_file=f).settings.dt == 1e-5
     f.write_text("[solver]\ntimestep = 1e-5\n")
     with pytest.raises(ParameterError, match="timestep"):
         build_spec(spec_file=f)
@@ -195,9 +197,10 @@ def test_internal_error_hides_traceback_unless_debug(monkeypatch, capsys):
 
 
 def test_warnings_go_to_stderr_not_into_json():
-    proc = subprocess.run([sys.executable, "-m", "wheelflat", "run", "--json", "--revolutions", "0.6"],
+    # a window without a complete passage of the flat warns (and says so in the metrics)
+    proc = subprocess.run([sys.executable, "-m", "wheelflat", "run", "--json", "--revolutions", "0.4"],
                           capture_output=True, text=True, check=True)  # fmt: skip
     import json
 
-    json.loads(proc.stdout)  # stdout is exactly the JSON object
-    assert "warning: wagon.friction_static" in proc.stderr
+    assert json.loads(proc.stdout)["flat_passages"] == 0  # stdout is exactly the JSON object
+    assert "warning: solver.revolutions = 0.4 rev holds no complete passage" in proc.stderr

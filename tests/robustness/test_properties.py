@@ -79,21 +79,21 @@ def test_interrupted_write_leaves_old_file_or_none(tmp_path, exists, error):
 
 
 def test_killed_writer_leaves_old_files(tmp_path):
-    # a process killed in the middle of Result.save (here: while it formats the CSV, after the new
+    # a process killed in the middle of Result.save (here: while it writes the JSON, after the new
     # netCDF is written under its temporary name) leaves the previous files, all of them, intact
     import signal
     import subprocess
     import sys
     import time
 
-    res = wheelflat.simulate(revolutions=0.3)
+    res = wheelflat.simulate(revolutions=0.6)
     res.save(tmp_path)
     before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
     code = (
         "import time, wheelflat, wheelflat.results as r\n"
         "orig = r._write_atomic_many\n"
         "def slow(items):\n"
-        "    items = [(p, (lambda w: (lambda q: (w(q), time.sleep(30))))(w)) if p.suffix == '.csv' else (p, w)\n"
+        "    items = [(p, (lambda w: (lambda q: (w(q), time.sleep(30))))(w)) if p.suffix == '.json' else (p, w)\n"
         "             for p, w in items]\n"
         "    return orig(items)\n"
         "r._write_atomic_many = slow\n"
@@ -101,8 +101,8 @@ def test_killed_writer_leaves_old_files(tmp_path):
     )
     proc = subprocess.Popen([sys.executable, "-c", code])
     t0 = time.time()
-    while time.time() - t0 < 60 and not any(p.name.startswith(".run.csv.") for p in tmp_path.iterdir()):
-        time.sleep(0.05)  # the new CSV is being written under its temporary name
+    while time.time() - t0 < 60 and not any(p.name.startswith(".run.json.") for p in tmp_path.iterdir()):
+        time.sleep(0.05)  # the new JSON is being written under its temporary name
     time.sleep(0.3)
     proc.send_signal(signal.SIGKILL)
     proc.wait()

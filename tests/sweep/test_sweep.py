@@ -86,7 +86,7 @@ def test_toml_spec_file(tmp_path):
     with pytest.raises(ParameterError, match="not valid TOML"):
         build_spec(spec_file=f)
     f.write_text("[sweep]\nspeeds = [1]\n")
-    with pytest.raises(ParameterError, match="unknown sweep keys"):
+    with pytest.raises(ParameterError, match=r"unknown key 'speeds' in \[sweep\]"):
         build_spec(spec_file=f)
 
 

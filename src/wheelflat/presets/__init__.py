@@ -12,6 +12,13 @@ WAGONS: dict[str, Callable[[], Wagon]] = {"esx-loaded": esx_loaded, "esx-empty":
 TRACKS: dict[str, Callable[[], Track]] = {"ballasted-concrete": ballasted_concrete}
 
 
+def documented_friction(wagon: Wagon) -> bool:
+    """Whether the wagon's friction coefficients are those of a shipped preset, whose source documents them
+    (the paper's printed mu_s < mu_c, docs/paper.md note 6)."""
+    pair = (wagon.friction_static, wagon.friction_kinetic)
+    return any(pair == (w.friction_static, w.friction_kinetic) for w in (f() for f in WAGONS.values()))
+
+
 def wagon(name: str) -> Wagon:
     """The wagon preset called ``name`` (see :data:`WAGONS`)."""
     try:
@@ -28,4 +35,4 @@ def track(name: str) -> Track:
         raise ParameterError(f"unknown track preset {name!r}; known: {', '.join(TRACKS)}") from None
 
 
-__all__ = ["TRACKS", "WAGONS", "ballasted_concrete", "esx_empty", "esx_loaded", "track", "wagon"]
+__all__ = ["TRACKS", "WAGONS", "ballasted_concrete", "documented_friction", "esx_empty", "esx_loaded", "track", "wagon"]

@@ -1,6 +1,6 @@
 """Ballasted track with concrete sleepers, per rail.
 
-Source: seed paper, Sect. 3: m = 60 kg/m, E = 210 GPa (printed "210 MPa", a misprint: NOTES item 1),
+Source: seed paper, Sect. 3: m = 60 kg/m, E = 210 GPa (printed "210 MPa", a misprint: docs/paper.md, note 1),
 I = 3055 cm^4, kp = 119.266 MN/m^2, cp = 137.6 kN s/m^2, ms = 230.3 kg/m, kb = 100.917 MN/m^2,
 cb = 91.47 kN s/m^2.
 """
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from ..params import Track
 
-SOURCE = "seed paper, Sect. 3: ballasted track with concrete sleepers (E read as 210 GPa, NOTES item 1)"
+SOURCE = "seed paper, Sect. 3: ballasted track with concrete sleepers (E read as 210 GPa, docs/paper.md, note 1)"
 
 
 def ballasted_concrete() -> Track:

@@ -317,7 +317,8 @@ def list_presets() -> None:
                 if key in ("name", "source"):
                     continue
                 p = PARAMETERS[f"{group}.{key}"]
-                print(f"      {key} ({p.alias}) = {value:g} {p.unit}".ljust(52) + f"  {p.meaning}")
+                unit = "" if p.unit == "-" else f" {p.unit}"
+                print(f"      {key} ({p.alias}) = {value:g}{unit}".ljust(52) + f"  {p.meaning}")
     c = Contact()
     ch = PARAMETERS["contact.hertz_constant"]
     print("contact (default):")

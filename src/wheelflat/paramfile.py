@@ -110,7 +110,7 @@ class Parameters:
         return SolverSettings(**(self.solver | {k: v for k, v in overrides.items() if v is not None}))
 
 
-def parse_tables(doc: dict[str, Any], source: str, allow: set[str] = frozenset()) -> Parameters:  # type: ignore[assignment]
+def parse_tables(doc: dict[str, Any], source: str, allow: frozenset[str] | set[str] = frozenset()) -> Parameters:
     """The parameter tables of a TOML document; ``allow`` names further top-level keys the caller reads
     itself (the sweep's ``[sweep]``). Anything else is an error naming the key and where it belongs."""
     out = Parameters()

@@ -16,7 +16,7 @@ from typing import Any
 from . import presets
 from .paramfile import Parameters, parse_tables, read_toml
 from .params import Contact, ParameterError, SolverSettings
-from .registry import lookup
+from .registry import lookup, parse_quantity
 
 #: basic axes: name -> (long name, unit)
 BASIC_AXES: dict[str, tuple[str, str]] = {
@@ -66,10 +66,13 @@ def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
         raise ParameterError(f"--{name} = {text!r} gives no values")
     if name in ("wagon", "contact"):
         return [str(v) for v in values]
+    unit = None if name in BASIC_AXES else lookup(canonical_parameter(name)).unit  # values may carry units
     out = []
     for v in values:
         try:
-            x = float(v)
+            x = parse_quantity(name, v, unit) if unit is not None else float(v)
+        except ParameterError:
+            raise
         except (TypeError, ValueError):
             raise ParameterError(f"--{name}: {v!r} is not a number") from None
         if not math.isfinite(x):
@@ -174,10 +177,11 @@ def build_spec(
                 hint = f'a parameter axis goes in [sweep.set] as "{p.name}" = [values]'
             raise ParameterError(f"{source}: unknown key {key!r} in [sweep]; {hint}")
     options = options or {}
-    if base.presets["wagon"] and (options.get("wagon") or "wagon" in sweep):
-        raise ParameterError(f"{source}: the wagon is given twice, by [wagon] preset and by the wagon axis")
-    if base.law and (options.get("contact") or "contact" in sweep):
-        raise ParameterError(f"{source}: the contact law is given twice, by [contact] law and by the contact axis")
+    # within the file, a value given twice is an error; the command line wins over the file, as everywhere
+    if base.presets["wagon"] and "wagon" in sweep:
+        raise ParameterError(f"{source}: the wagon is given twice, by [wagon] preset and by [sweep] wagon")
+    if base.law and "contact" in sweep:
+        raise ParameterError(f"{source}: the contact law is given twice, by [contact] law and by [sweep] contact")
     defaults = DEFAULTS | {
         k: [v] for k, v in (("wagon", base.presets["wagon"]), ("contact", base.law)) if v is not None
     }

@@ -140,3 +140,14 @@ def test_a_window_without_a_flat_passage_says_so(capsys):
 def test_sweep_refuses_local_worker_options_with_a_scheduler(tmp_path, capsys):
     args = ["sweep", "--out", str(tmp_path / "s.nc"), "--scheduler", "tcp://127.0.0.1:1", "--workers", "2"]
     assert "--workers start local workers and do nothing" in _one_line_error(args, capsys)
+
+
+def test_sweep_set_values_take_units_and_the_command_line_wins(tmp_path):
+    spec = build_spec(sets=["contact.kH=1120 MN/m,1.5e9", "track.E=200 GPa,210e9"])
+    assert spec.axes["contact.stiffness"] == [1.12e9, 1.5e9] and spec.axes["track.rail_modulus"] == [2e11, 2.1e11]
+    with pytest.raises(ParameterError, match="unit 'kN' is not N/m"):
+        build_spec(sets=["contact.kH=1120 kN"])
+    f = tmp_path / "s.toml"
+    f.write_text('[wagon]\npreset = "esx-empty"\n')
+    assert build_spec(spec_file=f).axes["wagon"] == ["esx-empty"]
+    assert build_spec(spec_file=f, options={"wagon": "esx-loaded"}).axes["wagon"] == ["esx-loaded"]

@@ -96,7 +96,8 @@ def _march(
     for i in range(1, n + 1):
         # Eqs. (13)-(15)
         xi = speed * (i * dt) / (2.0 * math.pi * radius)
-        frac = xi - math.floor(xi)
+        whole = math.floor(xi)
+        frac = xi - whole
         r = 0.0
         if frac >= xi_minus and frac <= xi_plus:
             r = 0.5 * depth * (1.0 - math.cos(2.0 * math.pi**2 * radius / half_length * (frac - xi_minus)))
@@ -193,7 +194,7 @@ def _march(
             return
         # metrics (metrics.Accumulator.add)
         acc = max(abs(ac), event_acc)
-        jj = int(math.floor(xi - xi_minus))
+        jj = int(whole) if frac >= xi_minus else int(whole) - 1  # floor(xi - xi_minus): the impact of this step
         if jj != impact:
             if impact >= 0 and impact < complete:
                 if math.isnan(first_q):

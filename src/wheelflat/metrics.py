@@ -114,8 +114,10 @@ class Passages:
         return cls(xi_minus, xi_plus, complete)
 
     def impact(self, xi: float) -> int:
-        """Index of the impact that the instant ``xi`` [rev] belongs to; -1 before the first passage."""
-        return int(math.floor(xi - self.xi_minus))
+        """Index of the impact that the instant ``xi`` [rev] belongs to, floor(xi - xi-); -1 before the first
+        passage. Written as the solvers test the flat's phase (Eq. 14), so that both agree at the boundary."""
+        whole = math.floor(xi)
+        return int(whole) if xi - whole >= self.xi_minus else int(whole) - 1
 
 
 class Accumulator:

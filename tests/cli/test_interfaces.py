@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
@@ -16,7 +17,7 @@ from wheelflat.cli import main
 
 def _help(args: list[str]) -> str:
     proc = subprocess.run([sys.executable, "-m", "wheelflat", *args, "--help"], capture_output=True, text=True,
-                          env={"COLUMNS": "200", "PATH": ""}, check=True)  # fmt: skip
+                          env=os.environ | {"COLUMNS": "200"}, check=True)  # fmt: skip
     return proc.stdout
 
 

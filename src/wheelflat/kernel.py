@@ -23,6 +23,7 @@ import functools
 import hashlib
 import json
 import os
+import warnings
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -34,7 +35,7 @@ from .params import ParameterError, SolverSettings, Track
 from .track import modal_propagator, receptance
 
 #: bump when the algorithm changes, so that old disk-cache entries are not used
-KERNEL_VERSION = 3
+KERNEL_VERSION = 4
 NEAR_STEPS = 32  # fewest exact near weights [-]
 NEAR_SPAN = 0.32e-3  # the exact near weights cover at least this [s]
 SAMPLE_INTERVAL = 0.1e-3  # spacing of the tail samples (Nyquist 5 kHz, far above the tail's content) [s]
@@ -231,6 +232,35 @@ def _key(track: Track, speed: float, settings: SolverSettings) -> str:
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:32]
 
 
+def _load_checked(path: Path, key: str, track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
+    """The cache entry at ``path``, checked before use: it names the key it was stored under, its arrays have
+    the shapes and types a fit gives, its recursion is stable (|pole| < 1) and its total compliance equals the
+    static receptance from residues (an independent method) to the fit's own tolerance. A cache may make a run
+    faster, never different: any failure raises ValueError, and the caller fits afresh."""
+    n0 = max(NEAR_STEPS, int(round(NEAR_SPAN / settings.dt)))
+    with np.load(path, allow_pickle=False) as f:
+        stored = {name: f[name] for name in ("key", "near", "poles", "residues", "fit_error", "static_error")}
+    if str(stored["key"]) != key:
+        raise ValueError("it was stored under another key")
+    near, poles, residues = stored["near"], stored["poles"], stored["residues"]
+    if near.dtype != np.float64 or near.shape != (n0,):
+        raise ValueError(f"near weights {near.dtype} {near.shape}, expected float64 ({n0},)")
+    if poles.dtype != np.complex128 or residues.dtype != np.complex128 or poles.shape != residues.shape:
+        raise ValueError("poles and residues are not two complex arrays of one shape")
+    if poles.ndim != 1 or not 1 <= poles.size <= MAX_TERMS:
+        raise ValueError(f"{poles.size} poles")
+    if not (np.isfinite(near).all() and np.isfinite(poles).all() and np.isfinite(residues).all()):
+        raise ValueError("non-finite values")
+    if np.any(np.abs(poles) >= 1.0):
+        raise ValueError("an unstable pole")
+    kern = TrackKernel(speed=speed, dt=float(settings.dt), near=near, poles=poles, residues=residues,
+                       fit_error=float(stored["fit_error"]), static_error=float(stored["static_error"]))  # fmt: skip
+    alpha0 = float(receptance(track, speed, 0.0).real)
+    if not abs(kern.static_compliance / alpha0 - 1.0) < STATIC_TOLERANCE:
+        raise ValueError("its compliance is not the track's static receptance")
+    return kern
+
+
 def track_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
     """:func:`fit_kernel`, cached in memory and in :func:`cache_dir` (WHEELFLAT_CACHE_DIR=off: memory only).
 
@@ -243,21 +273,13 @@ def track_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackK
 @functools.lru_cache(maxsize=256)
 def _cached_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
     use_disk = os.environ.get("WHEELFLAT_CACHE_DIR", "").lower() != "off"
-    path = cache_dir() / f"kernel-{_key(track, speed, settings)}.npz"
+    key = _key(track, speed, settings)
+    path = cache_dir() / f"kernel-{key}.npz"
     if use_disk and path.exists():
         try:
-            with np.load(path, allow_pickle=False) as f:
-                return TrackKernel(
-                    speed=speed,
-                    dt=float(settings.dt),
-                    near=f["near"],
-                    poles=f["poles"],
-                    residues=f["residues"],
-                    fit_error=float(f["fit_error"]),
-                    static_error=float(f["static_error"]),
-                )
-        except (OSError, KeyError, ValueError):
-            pass  # unreadable entry: compute it again
+            return _load_checked(path, key, track, speed, settings)
+        except Exception as e:  # whatever is wrong with the entry, the answer comes from a fresh fit
+            warnings.warn(f"kernel cache entry {path} is not valid ({e}); computed again", stacklevel=2)
     kern = fit_kernel(track, speed, settings)
     if use_disk:
         try:
@@ -265,6 +287,7 @@ def _cached_kernel(track: Track, speed: float, settings: SolverSettings) -> Trac
             tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.npz")
             np.savez(
                 tmp,
+                key=np.array(key),
                 near=kern.near,
                 poles=kern.poles,
                 residues=kern.residues,

@@ -52,6 +52,8 @@ def program() -> None:
     """Run :func:`wheelflat.cli.main` on ``sys.argv`` as the program, and exit with its code."""
     program_environment()
     sys.unraisablehook = _unraisable
+    # SIGTERM (a job scheduler, `kill`) ends the program as Ctrl-C does: the same clean-up and one-line message
+    signal.signal(signal.SIGTERM, lambda signum, frame: os.kill(os.getpid(), signal.SIGINT))
     try:
         from .cli import main
     except KeyboardInterrupt:

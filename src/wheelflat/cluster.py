@@ -19,7 +19,7 @@ import threading
 from collections.abc import Iterator
 from typing import Any
 
-from .params import ParameterError
+from .params import EnvironmentFault, ParameterError
 
 START_METHODS = ("fork", "spawn", "forkserver")
 
@@ -43,6 +43,24 @@ def checked_start_method(method: str | None) -> str:
     return method
 
 
+#: most local workers per CPU: more only share the same cores, and each costs a process and its memory
+WORKERS_PER_CPU = 4
+
+
+def checked_workers(workers: int | None) -> int:
+    """The number of local workers: ``workers``, default the CPU count; refused in one line when it is not a
+    whole number from 1 to :data:`WORKERS_PER_CPU` x the CPUs."""
+    cpus = os.cpu_count() or 1
+    if workers is None:
+        return cpus
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= WORKERS_PER_CPU * cpus:
+        raise ParameterError(
+            f"--workers = {workers!r}: a whole number from 1 to {WORKERS_PER_CPU * cpus} "
+            f"({WORKERS_PER_CPU} per CPU, {cpus} CPUs)"
+        )
+    return workers
+
+
 def local_cluster(workers: int | None = None, start_method: str = "spawn") -> Any:
     """A LocalCluster of ``workers`` single-threaded processes (default: the CPU count), set up for sweeps.
 
@@ -59,7 +77,7 @@ def local_cluster(workers: int | None = None, start_method: str = "spawn") -> An
     from distributed import LocalCluster
 
     method = checked_start_method(start_method)
-    n = workers or os.cpu_count() or 1
+    n = checked_workers(workers)
     if method == "fork":
         prepare_workers()
     config = {
@@ -74,9 +92,14 @@ def local_cluster(workers: int | None = None, start_method: str = "spawn") -> An
         "distributed.admin.system-monitor.interval": "2s",
         "distributed.worker.memory.monitor-interval": "500ms",
         "distributed.worker.profile.enabled": False,
+        # each worker ends when this process is gone, whatever the start method (see _worker_watch)
+        "distributed.worker.preload": ["wheelflat._worker_watch"],
     }
     # distributed's own log lines (a worker that lost its scheduler on Ctrl-C, a nanny stopped while it
     # started) are noise here: a failed task raises in the client, and a lost worker's cases go elsewhere
+    from ._worker_watch import PARENT_ENV
+
+    os.environ[PARENT_ENV] = str(os.getpid())  # inherited by the workers, forked or spawned
     with dask.config.set(config), _quick_worker_start():
         return LocalCluster(
             n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.CRITICAL
@@ -102,6 +125,10 @@ def _quick_worker_start(interval: float = 0.002) -> Iterator[None]:
         WorkerProcess._init_msg_interval = old
 
 
+#: how long to try to reach a scheduler before saying it cannot be reached [s]
+CONNECT_TIMEOUT = 10
+
+
 def connect(workers: int | None, scheduler: str | None, start_method: str) -> tuple[Any, Any]:
     """(client, local cluster) for a sweep: the cluster at ``scheduler`` (or ``$DASK_SCHEDULER_ADDRESS``;
     no local cluster then), else a :func:`local_cluster` of ``workers`` processes."""
@@ -109,7 +136,11 @@ def connect(workers: int | None, scheduler: str | None, start_method: str) -> tu
 
     address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
     if address:
-        return Client(address, timeout="20s"), None
+        try:
+            return Client(address, timeout=f"{CONNECT_TIMEOUT}s"), None
+        except (OSError, TimeoutError, ValueError, TypeError) as e:
+            reason = str(e).splitlines()[0] if str(e) else type(e).__name__
+            raise EnvironmentFault(f"the Dask scheduler at {address} cannot be reached: {reason}") from None
     cluster = local_cluster(workers, start_method)
     # results come straight from the local workers, not relayed by the scheduler (which shares this
     # process and its cores with the client); a remote cluster's workers may not be reachable from here

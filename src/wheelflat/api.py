@@ -16,6 +16,12 @@ UNTAGGED_SPEED_LIMIT = 60.0
 _SPEED_UNITS = {"m/s": 1.0, "km/h": 1 / 3.6}
 
 
+def _expect(name: str, value: object, types: tuple[type, ...], what: str) -> None:
+    """Refuse an argument of the wrong type in one line naming it (not an AttributeError from deep inside)."""
+    if not isinstance(value, types) or (bool not in types and isinstance(value, bool)):
+        raise ParameterError(f"{name} = {value!r} ({type(value).__name__}) is not {what}")
+
+
 def running_speed(speed: float | str | None = None, speed_kmh: float | None = None) -> float:
     """The running speed [m/s] from ``speed`` (m/s, or a string with its unit: ``"100 km/h"``, ``"27.8 m/s"``)
     or ``speed_kmh`` [km/h]; default 120 km/h.
@@ -99,6 +105,12 @@ def simulate(
     if solver not in SOLVERS:
         raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
     V = running_speed(speed, speed_kmh)
+    _expect("wagon", wagon, (str, Wagon), "a preset name or a Wagon")
+    _expect("track", track, (str, Track), "a preset name or a Track")
+    _expect("contact", contact, (str, Contact), "'linear', 'hertz' or a Contact")
+    _expect("flat", flat, (Flat, type(None)), "a Flat")
+    _expect("settings", settings, (SolverSettings, type(None)), "a SolverSettings")
+    _expect("metrics_only", metrics_only, (bool,), "True or False")
     w = presets.wagon(wagon) if isinstance(wagon, str) else wagon
     tr = presets.track(track) if isinstance(track, str) else track
     c = Contact(law=contact) if isinstance(contact, str) else contact  # type: ignore[arg-type]

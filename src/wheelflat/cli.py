@@ -5,6 +5,7 @@ Exit codes: 0 success, 2 user error (one line on stderr), 1 internal error (trac
 
 from __future__ import annotations
 
+import errno
 import json
 import signal
 import sys
@@ -17,7 +18,7 @@ import typer
 
 from . import __version__, presets
 from ._signals import INTERRUPTED
-from .params import Contact, Flat, NumericalError, ParameterError, SolverSettings
+from .params import Contact, EnvironmentFault, Flat, NumericalError, ParameterError, SolverSettings
 
 # rich_markup_mode=None: click's own help layout, which keeps the units in square brackets ("[km/h]") that
 # rich would read as markup, and shows flags as flags
@@ -157,7 +158,7 @@ def run(
     )
     files: list[str] = []
     if out is not None:
-        files = [str(p) for p in res.save(out, csv=csv)]
+        files = [str(p) for p in res.save(out, csv=csv, replace=force)]  # checked again as they are written
         if plot:
             from .plots import save_figure
 
@@ -229,6 +230,12 @@ def sweep(
         str | None,
         typer.Option(help="How local workers start: fork (~0.1 s; the default on Linux), spawn or forkserver (~1 s)."),
     ] = None,
+    max_cases: Annotated[
+        int | None, typer.Option(help="Run a study of more cases than the default limit of 1,000,000.")
+    ] = None,
+    wait_for_workers: Annotated[
+        bool, typer.Option("--wait-for-workers", help="With --scheduler: wait for workers to join, however long.")
+    ] = False,
     csv: Annotated[bool, typer.Option("--csv", help="Also write the study as CSV.")] = False,
     force: Annotated[bool, typer.Option("--force", help="Replace an existing study file.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object (counts, files) on stdout.")] = False,
@@ -257,6 +264,7 @@ def sweep(
         report = run_sweep(
             study, out, workers=workers, scheduler=scheduler, batch_size=batch_size, csv=csv, force=force,
             start_method=start_method or (PROGRAM_START_METHOD if _as_program(ctx) else None),
+            wait_for_workers=wait_for_workers, max_cases=max_cases,
         )  # fmt: skip
     except KeyboardInterrupt:
         from .sweep import CaseStore
@@ -328,6 +336,30 @@ def list_presets() -> None:
     print("values are SI; --set takes the field or the short name (wagon.Mc=8000) and accepts units ('8 t').")
 
 
+#: options whose value is one number
+NUMBER_OPTIONS = ("--speed", "--flat-depth", "--flat-length", "--contact-stiffness", "--revolutions", "--dt",
+                  "--workers", "--batch-size", "--threshold")  # fmt: skip
+
+
+def _refuse_odd_numbers(args: list[str]) -> None:
+    """Refuse what the parser would misread: Python's float() takes ``1_20`` as 120, and an empty ``--out``
+    would be the current folder."""
+    for i, arg in enumerate(args):
+        option, eq, value = arg.partition("=")
+        if not eq:
+            value = args[i + 1] if i + 1 < len(args) else ""
+        if option in NUMBER_OPTIONS and "_" in value:
+            raise UserError(
+                f"{option} = {value!r}: write the number without '_' (did you mean {value.replace('_', '')}?)"
+            )
+        if option == "--out" and (eq or i + 1 < len(args)) and not value.strip():
+            raise UserError("--out is empty: give the folder or file to write")
+
+
+#: operating-system errors that are the environment's, not a bug of ours
+ENVIRONMENT_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM, errno.EMFILE, errno.ENOMEM}
+
+
 def _internal_error(e: BaseException, debug: bool) -> int:
     if debug:
         traceback.print_exception(e)
@@ -346,6 +378,11 @@ def main(argv: list[str] | None = None, *, program: bool = False) -> int:
     process: ``sweep`` then forks its local workers on Linux, and Ctrl-C after a command's work is done
     is ignored. In-process callers (tests, scripts) leave it False."""
     args = sys.argv[1:] if argv is None else list(argv)
+    try:
+        _refuse_odd_numbers(args)
+    except UserError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     debug = "--debug" in args
     if debug:  # taken anywhere on the line, before or after the subcommand
         args = [a for a in args if a != "--debug"]
@@ -368,12 +405,18 @@ def main(argv: list[str] | None = None, *, program: bool = False) -> int:
     except (ParameterError, UserError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except EnvironmentFault as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     except NumericalError as e:
         print(f"error: {e}; no results were written (try a smaller --dt)", file=sys.stderr)
         return 1
     except OSError as e:
         if e.filename is not None:
             print(f"error: cannot write or read {e.filename}: {e.strerror}", file=sys.stderr)
+            return 2
+        if e.errno in ENVIRONMENT_ERRNOS:  # the machine's fault, said as such
+            print(f"error: {e.strerror or e}", file=sys.stderr)
             return 2
         return _internal_error(e, debug)
     except Exception as e:

@@ -47,11 +47,16 @@ _SOLVER_UNITS = {"dt": "s", "revolutions": "rev", "memory": "s", "wavenumbers": 
 def read_toml(path: Path, flag: str = "--spec") -> dict[str, Any]:
     """The TOML document at ``path``; a one-line error when it cannot be read or parsed."""
     try:
-        return tomllib.loads(Path(path).read_text())
+        text = Path(path).read_bytes().decode("utf-8-sig")  # a byte-order mark is not part of the TOML
+        return tomllib.loads(text)
     except OSError as e:
         raise ParameterError(f"{flag} {path}: cannot read it ({e.strerror})") from None
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+    except UnicodeDecodeError as e:
+        raise ParameterError(f"{flag} {path}: not UTF-8 text, as TOML must be ({e.reason} at byte {e.start})") from None
+    except tomllib.TOMLDecodeError as e:
         raise ParameterError(f"{flag} {path}: not valid TOML ({e})") from None
+    except RecursionError:
+        raise ParameterError(f"{flag} {path}: arrays or tables nested too deeply") from None
 
 
 def _where(key: str) -> str:

@@ -8,6 +8,7 @@ with its unit, and the plausible range.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import asdict, dataclass, fields, replace
 from typing import Any, Literal
 
@@ -16,6 +17,11 @@ ContactLaw = Literal["linear", "hertz"]
 
 class ParameterError(ValueError):
     """A model or solver parameter is missing, non-finite or implausible."""
+
+
+class EnvironmentFault(RuntimeError):
+    """Something outside wheelflat failed (a scheduler unreachable or lost, a disk full): said in one line,
+    exit code 2, not reported as a bug of ours."""
 
 
 class NumericalError(RuntimeError):
@@ -63,6 +69,15 @@ class _Params:
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)  # type: ignore[call-overload, no-any-return]
+
+    def _store_checked(self) -> None:
+        """Keep the numbers as the plain Python floats and ints they were checked as: a numpy scalar or 0-d
+        array passes the checks but would not survive JSON (provenance, run.json) or hashing."""
+        for f in fields(self):  # type: ignore[arg-type]
+            value = getattr(self, f.name)
+            if value is None or isinstance(value, str | bool):
+                continue
+            object.__setattr__(self, f.name, int(value) if f.name == "wavenumbers" else float(value))
 
     def replace(self, **changes: Any) -> Any:
         names = {f.name for f in fields(self)}  # type: ignore[arg-type]
@@ -122,6 +137,7 @@ class Wagon(_Params):
         check_range("wagon.friction_static", self.friction_static, "-", 0.0, 1.0)
         check_range("wagon.friction_kinetic", self.friction_kinetic, "-", 0.0, 1.0)
         check_range("wagon.gravity", self.gravity, "m/s^2", 9.0, 10.5)
+        self._store_checked()
 
     @property
     def static_load(self) -> float:
@@ -193,6 +209,7 @@ class Track(_Params):
             _prefix_hint(float(self.ballast_stiffness), 1.0e8, "N/m^2"),
         )
         check_range("track.ballast_damping", self.ballast_damping, "N s/m^2", 0.0, 1e7)
+        self._store_checked()
 
     @property
     def bending_stiffness(self) -> float:
@@ -245,6 +262,7 @@ class Contact(_Params):
                 f"contact.stiffness = {float(self.stiffness):g} N/m (kH) is the linear law's stiffness and does "
                 "nothing for the hertz law, which takes contact.hertz_constant (CH) [N/m^1.5]"
             )
+        self._store_checked()
 
 
 @dataclass(frozen=True)
@@ -280,6 +298,7 @@ class Flat(_Params):
                 f"flat.depth = {self.depth * 1e3:g} mm is larger than flat.length = {self.length * 1e3:g} mm; "
                 "are depth and length swapped?"
             )
+        self._store_checked()
 
 
 @dataclass(frozen=True)
@@ -307,6 +326,7 @@ class SolverSettings(_Params):
         check_range("solver.revolutions", self.revolutions, "rev", 0.05, 200.0)
         check_range("solver.memory", self.memory, "s", 1e-3, 2.0)
         check_range("solver.wavenumbers", self.wavenumbers, "-", 64, 20_000)
-        if not isinstance(self.wavenumbers, int) or isinstance(self.wavenumbers, bool):
+        if not isinstance(self.wavenumbers, numbers.Integral) or isinstance(self.wavenumbers, bool):
             raise ParameterError(f"solver.wavenumbers = {self.wavenumbers!r} must be a whole number")
         check_range("solver.max_wavenumber", self.max_wavenumber, "rad/m", 20.0, 5_000.0)
+        self._store_checked()

@@ -15,13 +15,16 @@ dimension per axis, written to ``out`` (``.nc`` netCDF or ``.zarr``) with its pr
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import json
+import math
 import os
 import shutil
 import sys
 import time
+import warnings
 from collections import defaultdict
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -33,14 +36,14 @@ import numpy as np
 from . import __version__, presets
 from ._signals import interrupts_checked, interrupts_deferred
 from .checks import check_run
-from .cluster import checked_start_method, connect, heap_frozen, import_in_background
+from .cluster import checked_start_method, checked_workers, connect, heap_frozen, import_in_background
 from .contact import linear_stiffness
 from .fast import solve_fast
 from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
 from .metrics import METRICS
-from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
+from .params import Contact, EnvironmentFault, Flat, ParameterError, SolverSettings, Track, Wagon
 from .registry import lookup
-from .results import _write_atomic
+from .results import _write_atomic, _write_atomic_many, write_error
 from .solver import MARCH_VERSION, window_steps
 from .sweepspec import BASIC_AXES, SweepSpec, canonical_parameter
 
@@ -51,8 +54,13 @@ BATCHES_PER_WORKER = 8
 
 
 def dimension_name(axis: str) -> str:
-    """Axis name -> dataset dimension name: ``wagon.suspension_stiffness`` -> ``wagon_suspension_stiffness``."""
-    return axis.replace(".", "_")
+    """Axis name -> dataset dimension name: ``wagon.suspension_stiffness`` -> ``wagon_suspension_stiffness``;
+    ``contact.stiffness`` -> ``contact_stiffness_axis``, since ``contact_stiffness`` is a metric variable (a
+    dimension and a variable of one name cannot be written)."""
+    from .metrics import STUDY_VARIABLES
+
+    name = axis.replace(".", "_")
+    return f"{name}_axis" if name in STUDY_VARIABLES else name
 
 
 def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track, Contact, Flat, float]:
@@ -139,6 +147,45 @@ def batch_task(items: list[tuple[str, Wagon, Track, Contact, Flat, float]], sett
 STORED_METRICS = {key for key, m in METRICS.items() if m.variable is not None}
 
 
+#: metrics that are None where the window holds no complete impact
+OPTIONAL_METRICS = {key for key in STORED_METRICS if "_impact" in key}
+
+
+def record_check(key: str, metrics: dict[str, Any]) -> str:
+    """Digest of one journal record, stored with it, so that an edited number is not taken for a result."""
+    return hashlib.sha256(json.dumps([key, metrics], sort_keys=True).encode()).hexdigest()[:16]
+
+
+def valid_record(line: str) -> tuple[str, dict[str, Any]] | None:
+    """(key, metrics) of a journal line, or None unless it is a record as :meth:`CaseStore.append` writes it:
+    a 32-digit key, exactly the stored metrics with their types (finite numbers; None only for per-impact
+    values), and the digest of both."""
+    try:
+        rec = json.loads(line)
+    except (json.JSONDecodeError, RecursionError):
+        return None
+    if not isinstance(rec, dict) or set(rec) != {"key", "metrics", "check"}:
+        return None
+    key, metrics = rec["key"], rec["metrics"]
+    if not (isinstance(key, str) and len(key) == 32 and isinstance(metrics, dict) and metrics.keys() == STORED_METRICS):
+        return None
+    for name, value in metrics.items():
+        kind = METRICS[name].kind
+        if kind == "bool":
+            ok = isinstance(value, bool)
+        elif kind == "int":
+            ok = isinstance(value, int) and not isinstance(value, bool) and value >= 0
+        elif value is None:
+            ok = name in OPTIONAL_METRICS
+        else:
+            ok = isinstance(value, float | int) and not isinstance(value, bool) and math.isfinite(value)
+        if not ok:
+            return None
+    if rec["check"] != record_check(key, metrics):
+        return None
+    return key, metrics
+
+
 class CaseStore:
     """Append-only JSON-lines file of finished cases, next to the study's output.
 
@@ -153,19 +200,31 @@ class CaseStore:
         self.done: dict[str, dict[str, Any]] = {}  #: the cases read by :meth:`load` and written since
         self._file: Any = None
         self._synced = 0.0
+        self.bad = 0  #: lines of the file that :meth:`load` skipped
 
     def load(self) -> dict[str, dict[str, Any]]:
-        """Finished cases by key, read from the file; a torn last line (a killed writer) is skipped."""
+        """Finished cases by key, read from the file and checked line by line (:func:`valid_record`).
+
+        A line that is not a valid record (torn by a killed writer, edited, of another version) is skipped
+        and counted in :attr:`bad`, and so are two records of one case that disagree: their cases are computed
+        again. The journal makes a study faster, never different.
+        """
         done: dict[str, dict[str, Any]] = {}
+        conflicting: set[str] = set()
+        self.bad = 0
         if self.path.exists():
-            with self.path.open() as f:
+            with self.path.open(errors="replace") as f:
                 for line in f:
-                    try:
-                        rec = json.loads(line)
-                        if isinstance(rec["metrics"], dict) and STORED_METRICS <= rec["metrics"].keys():
-                            done[rec["key"]] = rec["metrics"]  # else a record of other metrics: computed anew
-                    except (json.JSONDecodeError, KeyError, TypeError):
-                        continue
+                    rec = valid_record(line)
+                    if rec is None:
+                        self.bad += 1
+                    elif rec[0] in done and done[rec[0]] != rec[1]:
+                        conflicting.add(rec[0])
+                        self.bad += 1
+                    else:
+                        done[rec[0]] = rec[1]
+        for key in conflicting:
+            del done[key]
         self.done = dict(done)
         return done
 
@@ -175,20 +234,29 @@ class CaseStore:
             self._file = self.path.open("a")
             if self._file.tell() and not self.path.read_bytes().endswith(b"\n"):
                 self._file.write("\n")  # end a line torn by a killed writer
-        for key, metrics in records:
-            self._file.write(json.dumps({"key": key, "metrics": metrics}) + "\n")
-            self.done[key] = metrics
-        self._file.flush()
-        if time.monotonic() - self._synced > self.SYNC_INTERVAL:
-            os.fsync(self._file.fileno())
-            self._synced = time.monotonic()
+        try:
+            for key, metrics in records:
+                line = json.dumps({"key": key, "metrics": metrics, "check": record_check(key, metrics)})
+                self._file.write(line + "\n")
+            self._file.flush()
+            if time.monotonic() - self._synced > self.SYNC_INTERVAL:
+                os.fsync(self._file.fileno())
+                self._synced = time.monotonic()
+        except OSError as e:  # a full disk: said as such, and the cases not taken as stored
+            raise write_error(e, self.path) from None
+        self.done.update(records)
 
     def close(self) -> None:
         if self._file is not None:
-            self._file.flush()
-            os.fsync(self._file.fileno())
-            self._file.close()
-            self._file = None
+            file, self._file = self._file, None
+            try:
+                file.flush()
+                os.fsync(file.fileno())
+            except OSError as e:
+                raise write_error(e, self.path) from None
+            finally:
+                with contextlib.suppress(OSError):
+                    file.close()
 
 
 @dataclass
@@ -204,6 +272,23 @@ class SweepReport:
     def to_dict(self) -> dict[str, Any]:
         return {"total": self.total, "computed": self.computed, "reused": self.reused,
                 "seconds": self.seconds, "files": self.files}  # fmt: skip
+
+
+#: most cases a study may have unless asked (``max_cases``, ``--max-cases``): a slipped range step would
+#: otherwise build millions of cases before anything is said
+MAX_CASES = 1_000_000
+#: time steps a worker marches per second, for the estimate of a long study (the fast solver on the 2-core
+#: machine of CI: 5-8 M/s linear, 4-5 M/s Hertz; the estimate takes the lower)
+STEPS_PER_SECOND = 4e6
+#: a study estimated to take longer than this says so before it starts [s]
+LONG_STUDY = 60.0
+
+
+def _duration(seconds: float) -> str:
+    for unit, size in (("days", 86400), ("h", 3600), ("min", 60)):
+        if seconds >= 2 * size:
+            return f"{seconds / size:.0f} {unit}"
+    return f"{seconds:.0f} s"
 
 
 def _describe(case: dict[str, Any]) -> str:
@@ -261,14 +346,25 @@ def run_sweep(
     force: bool = False,
     quiet: bool = False,
     start_method: str | None = None,
+    wait_for_workers: bool = False,
+    max_cases: int | None = None,
 ) -> SweepReport:
     """Run (or finish) the study; see the module docstring for the contract."""
     t0 = time.perf_counter()
     out = Path(out)
     start_method = checked_start_method(start_method)  # refused before any work
+    if not (scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")):
+        checked_workers(workers)
+    if batch_size is not None and (isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1):
+        raise ParameterError(f"--batch-size = {batch_size!r}: a whole number of at least 1")
     if out.suffix not in (".nc", ".zarr"):
         raise ParameterError(f"--out {out}: the study is written as .nc (netCDF) or .zarr")
     s = spec.settings
+    limit = MAX_CASES if max_cases is None else max_cases
+    if spec.size > limit:  # counted from the axes, before the list of cases is built
+        raise ParameterError(
+            f"the study has {spec.size:,} cases, more than {limit:,}; add --max-cases {spec.size} to run it"
+        )
     cases = spec.cases()
     params = []
     for c in cases:  # every case is checked here, before any work is sent out
@@ -279,38 +375,63 @@ def run_sweep(
             raise ParameterError(f"case {_describe(c)}: {e}") from None
         params.append(p)
     keys = [case_key(*p, s) for p in params]
+    steps = sum(window_steps(p[0], p[4], s) for p in params)
+    n_workers = None if (scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")) else checked_workers(workers)
+    seconds = steps / STEPS_PER_SECOND / (n_workers or 1)
+    if seconds > LONG_STUDY and not quiet:
+        on = f"{n_workers} worker{'s' * (n_workers != 1)}" if n_workers else "one worker (divide by their number)"
+        print(f"sweep: {len(cases):,} cases, {steps:.3g} time steps: about {_duration(seconds)} on {on}, "
+              f"at {STEPS_PER_SECOND / 1e6:g} M steps/s each", file=sys.stderr)  # fmt: skip
     store = CaseStore(out)
     done = store.load()
+    if store.bad:
+        warnings.warn(
+            f"{store.path}: {store.bad} lines are not valid records of finished cases and were skipped; "
+            "their cases are computed again",
+            stacklevel=2,
+        )
     todo = [i for i, k in enumerate(keys) if k not in done]
     reused = len(cases) - len(todo)
-    if not todo and out.exists() and not force:
-        return SweepReport(len(cases), 0, reused, time.perf_counter() - t0, [str(out)])
     if out.exists() and not force:
-        raise ParameterError(f"--out {out} exists; add --force to replace it")
+        stored = _stored_spec(out)  # the file is opened and read, not trusted for being there
+        if stored != json.loads(json.dumps(spec.to_dict())):
+            raise ParameterError(f"--out {out} holds another study than the one asked for; add --force to replace it")
+        if todo:
+            raise ParameterError(
+                f"--out {out} exists but {len(todo)} of its cases are not in {store.path} (deleted, or made by another "
+                "wheelflat version); add --force to recompute them"
+            )
+        files = [str(out)]
+        csv_path = out.with_suffix(".csv")
+        if csv and not csv_path.exists():  # the study is done; the CSV asked for on this run is written
+            ds = open_study(out)
+            try:
+                df = study_frame(ds.load())
+            finally:
+                ds.close()
+            _write_atomic(csv_path, lambda p: df.to_csv(p, float_format="%.9g"))
+            files.append(str(csv_path))
+        return SweepReport(len(cases), 0, reused, time.perf_counter() - t0, files)
     with interrupts_checked() as check, heap_frozen():
         if todo:
             open_client = functools.partial(connect, workers, scheduler, start_method)
-            _compute(todo, keys, params, s, store, open_client, batch_size, quiet, reused, len(cases), check)
+            _compute(todo, keys, params, s, store, open_client, batch_size, quiet, reused, len(cases), check,
+                     wait_for_workers)  # fmt: skip
             done = store.done
         missing = [k for k in keys if k not in done]
         if missing:  # pragma: no cover - every future was awaited
             raise RuntimeError(f"{len(missing)} cases have no result")
         ds = assemble(spec, keys, done)
         check()
-        files = [str(out)]
-        write_dataset(ds, out)
-        if csv:
-            csv_path = out.with_suffix(".csv")
-            df = study_frame(ds)
-            _write_atomic(csv_path, lambda p: df.to_csv(p, float_format="%.9g"))
-            files.append(str(csv_path))
+        files = [str(out)] + [str(out.with_suffix(".csv"))] * csv
+        write_dataset(ds, out, csv=csv)
     return SweepReport(len(cases), len(todo), reused, time.perf_counter() - t0, files)
 
 
 def _compute(
     todo: list[int], keys: list[str], params: list[Any], s: SolverSettings, store: CaseStore,
     open_client: Callable[[], tuple[Any, Any]], batch_size: int | None, quiet: bool, reused: int, total: int,
-    check: Callable[[], None],
+    check: Callable[[], None], wait_for_workers: bool = False,
 ) -> None:  # fmt: skip
     from distributed import as_completed
 
@@ -323,7 +444,7 @@ def _compute(
     try:
         with interrupts_deferred():  # a cluster interrupted half-started leaves processes and tracebacks
             client, cluster = open_client()
-        n_workers = max(len(client.scheduler_info()["workers"]), 1)
+        n_workers = _workers_of(client, wait_for_workers)
         # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps, ~15 ms)
         target = max(2e5, sum(cost.values()) / (BATCHES_PER_WORKER * n_workers))
         plan = plan_batches(groups, cost, target, batch_size)
@@ -343,11 +464,17 @@ def _compute(
         with _progress(quiet) as bar:
             task = bar.add_task("sweep", total=total, completed=reused)
             loading = import_in_background(ASSEMBLY_MODULES)  # the workers are forked by now
-            for fut in as_completed(futures):
-                records = fut.result()
-                store.append(records)
-                bar.advance(task, len(records))
-                check()
+            try:
+                for fut in as_completed(futures):
+                    records = fut.result()
+                    store.append(records)
+                    bar.advance(task, len(records))
+                    check()
+            except _lost_errors() as e:
+                raise EnvironmentFault(
+                    f"the Dask scheduler was lost mid-study ({type(e).__name__}); {len(store.done)} finished cases "
+                    f"are kept in {store.path}: run the same command again to compute the rest"
+                ) from None
     finally:
         with interrupts_deferred():  # a second Ctrl-C does not cut the shutdown short
             store.close()
@@ -357,6 +484,45 @@ def _compute(
                 cluster.close()
             if loading is not None:  # no thread of ours outlives the sweep (a later fork would copy it)
                 loading.join()
+
+
+def _lost_errors() -> tuple[type[BaseException], ...]:
+    """The exceptions by which a client learns that its scheduler is gone."""
+    from concurrent.futures import CancelledError
+
+    from distributed.comm import CommClosedError
+
+    errors: list[type[BaseException]] = [CancelledError, CommClosedError]
+    try:
+        from distributed.client import FutureCancelledError
+
+        errors.append(FutureCancelledError)
+    except ImportError:  # an older distributed raises CancelledError
+        pass
+    return tuple(errors)
+
+
+#: how long a study waits for a scheduler that has no workers before it says so [s]
+WORKER_WAIT = 10.0
+
+
+def _workers_of(client: Any, wait: bool) -> int:
+    """The number of workers of the client's cluster; a scheduler with none is waited for WORKER_WAIT seconds,
+    or as long as it takes with ``wait`` (``--wait-for-workers``), and else said plainly."""
+    n = len(client.scheduler_info()["workers"])
+    if n:
+        return n
+    address = getattr(client.scheduler, "address", "?")
+    if wait:
+        print(f"waiting for workers to join the Dask scheduler at {address} ...", file=sys.stderr)
+    try:
+        client.wait_for_workers(1, timeout=None if wait else WORKER_WAIT)
+    except TimeoutError:
+        raise EnvironmentFault(
+            f"the Dask scheduler at {address} has no workers (waited {WORKER_WAIT:g} s): start some, or add "
+            "--wait-for-workers to wait for them"
+        ) from None
+    return max(len(client.scheduler_info()["workers"]), 1)
 
 
 #: what only the assembly of the study needs: xarray, and dask.array, which xarray loads at its first
@@ -448,14 +614,24 @@ def study_frame(ds: Any) -> Any:
     return df.rename(columns={c: label(str(c)) for c in df.columns})
 
 
-def write_dataset(ds: Any, out: Path) -> None:
-    """Write atomically: to a temporary name beside ``out``, then rename over it."""
+def write_dataset(ds: Any, out: Path, csv: bool = False) -> None:
+    """Write atomically: to a temporary name beside ``out``, then rename over it; with ``csv``, the CSV beside
+    it too (``.nc``: both or neither)."""
+    csv_item = (out.with_suffix(".csv"), lambda p: study_frame(ds).to_csv(p, float_format="%.9g"))
     if out.suffix == ".nc":
-        _write_atomic(out, lambda p: ds.to_netcdf(p))
+        _write_atomic_many([(out, lambda p: ds.to_netcdf(p))] + [csv_item] * csv)
         return
     tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
     shutil.rmtree(tmp, ignore_errors=True)
-    ds.to_zarr(tmp, mode="w", zarr_format=2, consolidated=True)
+    try:
+        ds.to_zarr(tmp, mode="w", zarr_format=2, consolidated=True)
+        if csv:
+            _write_atomic_many([csv_item])
+    except BaseException as e:
+        shutil.rmtree(tmp, ignore_errors=True)  # nothing half-written is left behind
+        if isinstance(e, Exception):
+            raise write_error(e, out) from None
+        raise
     if out.exists():
         old = out.with_name(f".{out.name}.{os.getpid()}.old")
         os.replace(out, old)
@@ -463,6 +639,18 @@ def write_dataset(ds: Any, out: Path) -> None:
         shutil.rmtree(old, ignore_errors=True)
     else:
         os.replace(tmp, out)
+
+
+def _stored_spec(out: Path) -> Any:
+    """The sweep spec stored in the study file ``out``; a one-line error when the file cannot be read whole."""
+    ds = open_study(out)
+    try:
+        ds.load()  # every variable read: a truncated file fails here, not later
+        return json.loads(ds.attrs["sweep_spec_json"])
+    except Exception as e:
+        raise ParameterError(f"--out {out} cannot be read ({type(e).__name__}); add --force to rewrite it") from None
+    finally:
+        ds.close()
 
 
 def open_study(path: str | Path) -> Any:

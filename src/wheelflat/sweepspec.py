@@ -38,10 +38,25 @@ def canonical_parameter(name: str) -> str:
         raise ParameterError(str(e).replace("unknown parameter", "unknown sweep parameter", 1)) from None
 
 
+#: most values one axis may have (a range with a slipped step would otherwise build a list for minutes)
+MAX_AXIS_VALUES = 100_000
+
+
 def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
-    """Values of one axis from ``a,b,c``, ``start:stop:step`` (inclusive), a list or a scalar."""
+    """Values of one axis from ``a,b,c``, ``start:stop:step`` (inclusive), a list or a scalar.
+
+    A value of another type (a boolean, a table, a date, a list inside the list) is refused, and so is an axis
+    of more than :data:`MAX_AXIS_VALUES` values, before its list is built.
+    """
     if isinstance(text, list):
         values: list[Any] = list(text)
+        bad = [v for v in values if isinstance(v, bool) or not isinstance(v, int | float | str)]
+        if bad:
+            raise ParameterError(f"--{name}: {bad[0]!r} ({type(bad[0]).__name__}) is not a number or a name")
+    elif isinstance(text, bool) or not isinstance(text, int | float | str):
+        raise ParameterError(
+            f"--{name} = {text!r} ({type(text).__name__}): give a list [a, b], a range 'start:stop:step' or a number"
+        )
     elif isinstance(text, int | float):
         values = [text]
     else:
@@ -54,16 +69,26 @@ def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
                 start, stop, step = (float(p) for p in parts)
             except ValueError:
                 raise ParameterError(f"--{name} = {text!r}: start, stop and step must be numbers") from None
+            if not (math.isfinite(start) and math.isfinite(stop)):
+                raise ParameterError(f"--{name} = {text!r}: start and stop must be finite numbers")
             if step == 0 or not math.isfinite(step):
                 raise ParameterError(f"--{name} = {text!r}: the step must be a finite non-zero number")
             if (stop - start) * step < 0:
                 raise ParameterError(f"--{name} = {text!r}: the step {step:g} goes away from the stop {stop:g}")
-            n = int(math.floor((stop - start) / step + 1e-9)) + 1
+            count = (stop - start) / step + 1e-9
+            if count >= MAX_AXIS_VALUES:
+                raise ParameterError(
+                    f"--{name} = {text!r} gives {math.floor(count) + 1:.3g} values, more than {MAX_AXIS_VALUES:,} "
+                    "an axis may have"
+                )
+            n = int(math.floor(count)) + 1
             values = [round(start + i * step, 12) for i in range(n)]
         else:
             values = [v.strip() for v in text.split(",") if v.strip()]
     if not values:
         raise ParameterError(f"--{name} = {text!r} gives no values")
+    if len(values) > MAX_AXIS_VALUES:
+        raise ParameterError(f"--{name}: {len(values):,} values, more than {MAX_AXIS_VALUES:,} an axis may have")
     if name in ("wagon", "contact"):
         return [str(v) for v in values]
     unit = None if name in BASIC_AXES else lookup(canonical_parameter(name)).unit  # values may carry units
@@ -190,13 +215,24 @@ def build_spec(
         given = options.get(name)
         raw = given if given is not None else sweep.get(name, defaults[name])
         axes[name] = parse_values(name, raw)
-    for name, raw in file_sets.items():
-        axes[canonical_parameter(name)] = parse_values(name, raw)
-    for item in sets or []:
-        name, eq, raw = item.partition("=")
-        if not eq:
-            raise ParameterError(f"--set {item!r}: expected NAME=VALUES, e.g. wagon.k=2.0e6,2.57e6")
-        axes[canonical_parameter(name.strip())] = parse_values(name.strip(), raw)
+    if not isinstance(file_sets, dict) or any(isinstance(v, dict) for v in file_sets.values()):
+        raise ParameterError(f'{source}: [sweep.set] takes "group.name" = [values], not tables')
+    for where, pairs in (
+        (f"{source} [sweep.set]", list(file_sets.items())),
+        ("--set", [(i.partition("=")[0].strip(), i) for i in sets or []]),
+    ):
+        seen: dict[str, str] = {}
+        for name, raw in pairs:
+            if where == "--set":
+                item = raw
+                _, eq, raw = item.partition("=")
+                if not eq:
+                    raise ParameterError(f"--set {item!r}: expected NAME=VALUES, e.g. wagon.k=2.0e6,2.57e6")
+            canonical = canonical_parameter(name)
+            if canonical in seen:
+                raise ParameterError(f"{where}: {canonical} is given twice, as {seen[canonical]} and as {name}")
+            seen[canonical] = name
+            axes[canonical] = parse_values(name, raw)  # the command line's --set wins over the file's
     fixed = {f"{g}.{k}": v for g, ch in base.changes.items() for k, v in ch.items()}
     if "contact.stiffness" in axes or "contact.stiffness" in fixed:
         if "hertz" in axes["contact"]:

@@ -217,7 +217,8 @@ def test_killed_client_loses_no_finished_case(tmp_path):
     children = psutil.Process(proc.pid).children(recursive=True)
     proc.kill()
     proc.communicate(timeout=60)
-    _, alive = psutil.wait_procs(children, timeout=60)
+    # each worker watches its parent (wheelflat._worker_watch, a 0.2 s poll): gone within seconds
+    _, alive = psutil.wait_procs(children, timeout=10)
     assert not alive, f"processes left running after the client was killed: {alive}"
     _rerun_computes_only_the_rest(out, store)
     with xr.open_dataset(out) as ds:
@@ -409,3 +410,97 @@ def test_ctrl_c_at_any_moment(tmp_path, start_method):
         assert out.exists() == (proc.returncode == 0), (frac, err)
         if proc.returncode == -signal.SIGINT:
             assert err.strip().splitlines()[-1].startswith("interrupted"), err
+
+
+def _kill_and_count_survivors(tmp_path: Path, workers: int, when: str, sig: int = signal.SIGKILL) -> list:
+    """Start a sweep of ``workers`` forked workers, send ``sig`` to the program ``when`` ("start": as soon as
+    its first worker exists; "mid": once cases are stored), and return the worker processes alive 10 s later.
+    The program's pipes must close too (no worker holds them)."""
+    import psutil
+
+    proc = _cli("sweep", "--out", str(tmp_path / "s.nc"), "--workers", str(workers), "--batch-size", "2", *MID)
+    parent = psutil.Process(proc.pid)
+    t0 = time.time()
+    children: list = []
+    while time.time() - t0 < 60:
+        children = parent.children(recursive=True)
+        ready = len(children) >= 1 if when == "start" else CaseStore(tmp_path / "s.nc").path.exists()
+        if ready or proc.poll() is not None:
+            break
+        time.sleep(0.01)
+    children = parent.children(recursive=True)
+    proc.send_signal(sig)
+    proc.communicate(timeout=30)  # returns only once nobody holds the program's stdout and stderr
+    _, alive = psutil.wait_procs(children, timeout=10)
+    return alive
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("workers, when", [(8, "start"), (4, "mid")])
+def test_workers_end_within_seconds_of_a_killed_client(tmp_path, workers, when):
+    """Issue 12 item 1: forked workers used to outlive a killed client (inherited keep-alive pipes, the
+    last-resort exit disabled in forked workers): 1 of 3 kills at 16 workers, 2 of 2 at 32."""
+    assert _kill_and_count_survivors(tmp_path, workers, when) == []
+
+
+@pytest.mark.slow
+def test_sigterm_ends_a_sweep_like_ctrl_c(tmp_path):
+    out = tmp_path / "s.nc"
+    proc = _cli("sweep", "--out", str(out), "--workers", "2", "--batch-size", "2", *MID)
+    _wait_for_lines(CaseStore(out).path, 10, proc)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == -signal.SIGINT, err
+    lines = [ln for ln in err.strip().splitlines() if not ln.startswith("warning:")]
+    assert len(lines) == 1 and lines[0].startswith("interrupted:") and "finished cases are kept" in lines[0]
+
+
+def test_workers_are_capped_at_a_multiple_of_the_cpus(tmp_path, capsys):
+    from wheelflat.cluster import WORKERS_PER_CPU
+
+    n = WORKERS_PER_CPU * (os.cpu_count() or 1) + 1
+    assert main(["sweep", "--out", str(tmp_path / "s.nc"), "--workers", str(n)]) == 2
+    assert f"--workers = {n}: a whole number from 1 to {n - 1}" in capsys.readouterr().err
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.mark.slow
+def test_a_scheduler_without_workers_and_one_that_cannot_be_reached(tmp_path, capsys, monkeypatch):
+    """Issue 12 items 2 and 10: said within seconds, in one line, exit 2 (it used to wait for ever, or say
+    "internal error" after 22 s)."""
+    import wheelflat.cluster
+    import wheelflat.sweep
+
+    monkeypatch.setattr(wheelflat.sweep, "WORKER_WAIT", 2.0)
+    monkeypatch.setattr(wheelflat.cluster, "CONNECT_TIMEOUT", 2)
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    t0 = time.time()
+    assert main(["sweep", "--out", str(tmp_path / "a.nc"), "--scheduler", address]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"the Dask scheduler at {address} cannot be reached" in err[0]
+    assert time.time() - t0 < 15
+    scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                  "--port", str(port), "--no-dashboard"], stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.DEVNULL)  # fmt: skip
+    try:
+        t0 = time.time()
+        code = 2
+        for _ in range(40):  # the scheduler takes a moment to listen
+            code = main(["sweep", "--out", str(tmp_path / "b.nc"), "--scheduler", address])
+            err = capsys.readouterr().err
+            if "has no workers" in err:
+                break
+            time.sleep(0.25)
+        assert code == 2 and "has no workers (waited 2 s)" in err and "--wait-for-workers" in err
+        assert time.time() - t0 < 30
+    finally:
+        scheduler.terminate()
+        scheduler.wait(timeout=30)

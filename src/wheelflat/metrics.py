@@ -21,8 +21,11 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-#: relative difference between the last and the first impact above which ``window_dependent`` is set [-]
-WINDOW_TOLERANCE = 0.05
+#: relative difference between the last and the first impact above which ``window_dependent`` is set [-]:
+#: the impacts of a run that repeats itself differ by 0.02-1 % (loaded and empty, 30-120 km/h, 3 revolutions);
+#: the suspension's slip state still settling gives 2-15 % (10-15 km/h), and 3.8 % over the first two impacts
+#: of the empty wagon at 15 km/h, whose carbody acceleration then grows by 15 % up to 10 revolutions
+WINDOW_TOLERANCE = 0.02
 
 
 @dataclass(frozen=True)

@@ -33,8 +33,9 @@ from .params import Contact, Flat, NumericalError, ParameterError, SolverSetting
 from .track import GreenFunction, green_function
 from .vehicle import WagonModel, WagonState
 
-#: bump when the time march changes its results (stored study cases made by another march are not reused)
-MARCH_VERSION = 2
+#: bump when the time march or a metric's definition changes its results (stored study cases made by another are
+#: not reused)
+MARCH_VERSION = 3
 
 
 def window_steps(wagon: Wagon, speed: float, settings: SolverSettings) -> int:

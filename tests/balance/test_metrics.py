@@ -58,6 +58,8 @@ def test_the_empty_wagon_at_15_kmh_is_flagged_window_dependent():
     m = wheelflat.simulate(wagon="esx-empty", speed_kmh=15, revolutions=10.0, metrics_only=True).metrics
     a1, a2 = m["carbody_acceleration_max_first_impact_m_s2"], m["carbody_acceleration_max_last_impact_m_s2"]
     assert abs(a2 - a1) > WINDOW_TOLERANCE * max(a1, a2) and m["window_dependent"]
+    # and so it is at the default window of two revolutions already (3.8 % between its two impacts)
+    assert wheelflat.simulate(wagon="esx-empty", speed_kmh=15, metrics_only=True).metrics["window_dependent"]
     # the paper's reference case is not: its impacts repeat
     assert not wheelflat.simulate(revolutions=3.0, metrics_only=True).metrics["window_dependent"]
 

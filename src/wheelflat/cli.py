@@ -57,7 +57,7 @@ class Interrupted(Exception):
 
 
 def _warning_line(message: Any, category: Any, filename: Any, lineno: Any, file: Any = None, line: Any = None) -> None:
-    print(f"warning: {message}", file=sys.stderr)
+    print(f"warning: {' '.join(str(message).split())}", file=sys.stderr)  # one line, whatever the message
 
 
 def _print_version(value: bool) -> None:

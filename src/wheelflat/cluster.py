@@ -96,13 +96,15 @@ def local_cluster(workers: int | None = None, start_method: str = "spawn") -> An
         "distributed.worker.preload": ["wheelflat._worker_watch"],
     }
     # distributed's own log lines (a worker that lost its scheduler on Ctrl-C, a nanny stopped while it
-    # started) are noise here: a failed task raises in the client, and a lost worker's cases go elsewhere
+    # started) are noise here: a failed task raises in the client, and a lost worker's cases go elsewhere.
+    # The scheduler's HTTP server takes a free port (":0"): with None it takes 8787, and where that is taken (by
+    # another cluster, or by a worker of one that inherited its socket) says so in a warning of three lines
     from ._worker_watch import PARENT_ENV
 
     os.environ[PARENT_ENV] = str(os.getpid())  # inherited by the workers, forked or spawned
     with dask.config.set(config), _quick_worker_start():
         return LocalCluster(
-            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None, silence_logs=logging.CRITICAL
+            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.CRITICAL
         )
 
 

@@ -80,7 +80,7 @@ def local_cluster(workers: int | None = None, start_method: str = "spawn") -> An
     n = checked_workers(workers)
     if method == "fork":
         prepare_workers()
-    config = {
+    config: dict[str, Any] = {
         # distributed sets MALLOC_TRIM_THRESHOLD_=65536 in its workers, which makes the kernel fits (large
         # temporary arrays) about twice as slow; leave glibc's default in our local workers
         "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
@@ -92,9 +92,13 @@ def local_cluster(workers: int | None = None, start_method: str = "spawn") -> An
         "distributed.admin.system-monitor.interval": "2s",
         "distributed.worker.memory.monitor-interval": "500ms",
         "distributed.worker.profile.enabled": False,
-        # each worker ends when this process is gone, whatever the start method (see _worker_watch)
-        "distributed.worker.preload": ["wheelflat._worker_watch"],
     }
+    if method == "fork":
+        # a forked worker ends when this process is gone (see _worker_watch): it inherits the keep-alive pipes
+        # of its siblings and the in-process scheduler, which keep distributed's own safeguards from acting.
+        # Spawned workers are left to distributed's (no orphan was seen there; a full-suite run with the watch
+        # in spawned workers too once hung at exit, not reproduced in eight reruns)
+        config["distributed.worker.preload"] = ["wheelflat._worker_watch"]
     # distributed's own log lines (a worker that lost its scheduler on Ctrl-C, a nanny stopped while it
     # started) are noise here: a failed task raises in the client, and a lost worker's cases go elsewhere.
     # The scheduler's HTTP server takes a free port (":0"): with None it takes 8787, and where that is taken (by

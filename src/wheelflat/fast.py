@@ -32,6 +32,18 @@ T_Q, T_ZC, T_ZW, T_VC, T_VW, T_RAIL, T_R, T_FR, T_AC, T_AW, T_STUCK = range(11)
  M_FIRST_Q, M_FIRST_A, M_LAST_Q, M_LAST_A, N_METRICS) = range(15)  # fmt: skip
 
 
+@njit(cache=True, nogil=True)
+def _close_impact(metrics: np.ndarray, impact: int, complete: int, q: float, a: float) -> None:
+    """An impact ends with maxima q [N] and a [m/s^2] (metrics.Accumulator._close_impact): the first complete
+    one is kept, and each complete one is the last so far."""
+    if 0 <= impact < complete:
+        if math.isnan(metrics[M_FIRST_Q]):
+            metrics[M_FIRST_Q] = q
+            metrics[M_FIRST_A] = a
+        metrics[M_LAST_Q] = q
+        metrics[M_LAST_A] = a
+
+
 @njit(cache=True, fastmath=False, nogil=True)
 def _march(
     n: int,
@@ -89,7 +101,7 @@ def _march(
     impact = -1
     cur_q = 0.0
     cur_a = 0.0
-    first_q = first_a = last_q = last_a = math.nan
+    metrics[M_FIRST_Q : M_LAST_A + 1] = math.nan  # set by _close_impact
     if keep:
         series[0, T_Q] = Qo
         series[0, T_STUCK] = 1.0
@@ -196,12 +208,7 @@ def _march(
         acc = max(abs(ac), event_acc)
         jj = int(whole) if frac >= xi_minus else int(whole) - 1  # floor(xi - xi_minus): the impact of this step
         if jj != impact:
-            if impact >= 0 and impact < complete:
-                if math.isnan(first_q):
-                    first_q = cur_q
-                    first_a = cur_a
-                last_q = cur_q
-                last_a = cur_a
+            _close_impact(metrics, impact, complete, cur_q, cur_a)
             impact = jj
             cur_q = Q
             cur_a = acc
@@ -235,12 +242,7 @@ def _march(
             series[i, T_AC] = ac
             series[i, T_AW] = aw
             series[i, T_STUCK] = 1.0 if stuck else 0.0
-    if impact >= 0 and impact < complete:
-        if math.isnan(first_q):
-            first_q = cur_q
-            first_a = cur_a
-        last_q = cur_q
-        last_a = cur_a
+    _close_impact(metrics, impact, complete, cur_q, cur_a)
     metrics[M_QMAX] = q_max
     metrics[M_QMIN] = q_min
     metrics[M_DQMAX] = dq_max
@@ -251,10 +253,6 @@ def _march(
     metrics[M_BAD_STEP] = -1.0
     metrics[M_LOSS_LONGEST] = loss_longest
     metrics[M_LOSS_COUNT] = loss_count
-    metrics[M_FIRST_Q] = first_q
-    metrics[M_FIRST_A] = first_a
-    metrics[M_LAST_Q] = last_q
-    metrics[M_LAST_A] = last_a
 
 
 def warm_up() -> None:

@@ -64,9 +64,8 @@ def _where(key: str) -> str:
     for p in PARAMETERS.values():
         if key in (p.field, p.alias):
             return f"[{p.group}] ({p.name}, {p.unit})"
-    for table, keys in TABLE_KEYS.items():
-        if key in keys and table in ("solver",):
-            return f"[{table}]"
+    if key in TABLE_KEYS["solver"]:
+        return "[solver]"
     if key in SWEEP_KEYS:
         return "[sweep] of a `wheelflat sweep` file" if key != "set" else "[sweep.set]"
     return ""

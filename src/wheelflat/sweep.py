@@ -353,8 +353,8 @@ def run_sweep(
     t0 = time.perf_counter()
     out = Path(out)
     start_method = checked_start_method(start_method)  # refused before any work
-    if not (scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")):
-        checked_workers(workers)
+    remote = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
+    n_workers = None if remote else checked_workers(workers)  # refused before any work
     if batch_size is not None and (isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1):
         raise ParameterError(f"--batch-size = {batch_size!r}: a whole number of at least 1")
     if out.suffix not in (".nc", ".zarr"):
@@ -376,7 +376,6 @@ def run_sweep(
         params.append(p)
     keys = [case_key(*p, s) for p in params]
     steps = sum(window_steps(p[0], p[4], s) for p in params)
-    n_workers = None if (scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")) else checked_workers(workers)
     seconds = steps / STEPS_PER_SECOND / (n_workers or 1)
     if seconds > LONG_STUDY and not quiet:
         on = f"{n_workers} worker{'s' * (n_workers != 1)}" if n_workers else "one worker (divide by their number)"

@@ -26,6 +26,26 @@ def _quiet_friction_warning():
         yield
 
 
+def _agree(ref, fast, dt):
+    """The fast solver's run ``fast`` held to the reference solver's ``ref`` at the same time step dt [s]."""
+    a, b = ref.metrics, fast.metrics
+    # issue targets: peak and minimum force within 0.2 %, same slip decision, contact loss within 2 steps.
+    # The minimum is held to 0.2 % of the static load, the force's scale: near a loss of contact it is a
+    # small difference of large forces (336 N of a 50 kN peak at 50 km/h, empty), and 0.2 % of itself
+    # would ask the kernel for 1.3e-5 of the peak.
+    assert b["contact_force_max_N"] == pytest.approx(a["contact_force_max_N"], rel=2e-3)
+    assert abs(b["contact_force_min_N"] - a["contact_force_min_N"]) <= 2e-3 * ref.wagon.static_load
+    assert b["suspension_slipped"] == a["suspension_slipped"]
+    assert b["stick_to_slip_transitions"] == a["stick_to_slip_transitions"]
+    assert abs(b["contact_loss_time_s"] - a["contact_loss_time_s"]) <= 2 * dt + 1e-12
+
+
+@pytest.fixture
+def agree():
+    """The check that a fast run agrees with a reference run (the fast solver's targets)."""
+    return _agree
+
+
 @pytest.fixture
 def track():
     return presets.track("ballasted-concrete")

@@ -13,7 +13,7 @@ import warnings
 from .contact import linear_stiffness, static_deflection
 from .flat import passage_time
 from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
-from .track import critical_speed
+from .track import critical_speed, receptance
 
 #: fewest time steps per period of the wheel on the contact spring, 2 pi sqrt(Mw / k_contact)
 STEPS_PER_CONTACT_PERIOD = 100
@@ -23,6 +23,8 @@ STEPS_PER_FLAT_PASSAGE = 40
 CRITICAL_SPEED_LIMIT = 0.7
 #: ... and one above this fraction is warned about
 CRITICAL_SPEED_WARNING = 0.5
+#: kept convolution weights that miss the track's static compliance by more than this are warned about
+MEMORY_TOLERANCE = 1e-3
 #: time series of one run: arrays of 8 bytes per step
 SERIES_ARRAYS = 16
 #: series may take at most this fraction of the machine's memory
@@ -129,3 +131,18 @@ def check_run(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: f
             "(docs/paper.md, note 6)",
             stacklevel=3,
         )
+
+
+def check_memory(compliance: float, track: Track, speed: float) -> float:
+    """Relative error of the kept convolution weights' sum ``compliance`` [m/N] against the track's static
+    receptance (from residues), with a warning above ``MEMORY_TOLERANCE``: the rest of the track's memory is
+    cut off by ``solver.memory`` [-]."""
+    alpha0 = float(receptance(track, speed, 0.0).real)
+    error = abs(compliance / alpha0 - 1.0)
+    if not error < MEMORY_TOLERANCE:
+        warnings.warn(
+            f"solver.memory keeps {compliance / alpha0:.1%} of the track's static compliance at {speed * 3.6:g} "
+            "km/h (its memory decays slowly); a longer solver.memory [s] is more exact",
+            stacklevel=3,
+        )
+    return error

@@ -4,17 +4,25 @@ The convolution weights of :func:`wheelflat.track.green_function` are split at `
 
 * ``c_0 .. c_{N0-1}`` are kept exactly (they carry the ``sqrt(t)`` start of the response and the rail's
   high-frequency compliance);
-* the tail ``c_j, j >= N0`` is a sum of K damped exponentials, ``c_j ~ Re sum_k a_k zeta_k^(j - N0)``,
-  found by the matrix-pencil method (Hua & Sarkar, IEEE Trans. ASSP 38 (1990) 814-824) on samples of the
-  tail taken every ``q`` steps.
+* the tail ``c_j, j >= N0`` is a sum of K damped exponentials, ``c_j ~ Re sum_k a_k zeta_k^(j - N0)``.
+  The poles are found by the matrix-pencil method (Hua & Sarkar, IEEE Trans. ASSP 38 (1990) 814-824) on
+  samples of the tail taken every ``q`` steps; the residues by least squares on those samples, constrained
+  so that the whole kernel's compliance is the static receptance from residues (the tail beyond the
+  samples is extrapolated, and this pins its area).
 
 N0 and q follow the time step so that the near part spans at least ``NEAR_SPAN`` and the samples are
 ``SAMPLE_INTERVAL`` apart, whatever dt.
 
 The rail displacement under the wheel is then ``sum_{j<N0} c_j dQ[n-j] + Re sum_k s_k[n]`` with the
 recursion ``s_k[n] = zeta_k s_k[n-1] + a_k dQ[n - N0]``: a fixed cost per step, whatever the history.
-The fit is checked on its samples and against the static receptance from residues (an independent
-method); it is cached in memory and on disk, keyed by everything that defines it.
+
+Every fit is checked against a truth it was not fitted to: the kernel's discrete transfer function
+``H(Omega) = sum_j c_j exp(-i Omega j dt)`` against the moving-frame receptance from residues,
+``alpha(Omega) sinc^2(Omega dt / 2)`` (the response to a piecewise-linear force at the steps), on a
+logarithmic grid from 0.1 Hz to 1/(4 dt). Where no sum of damped exponentials passes (a track whose
+memory hardly decays: lightly damped or undamped layers, very soft ballast), the kernel is the direct
+weights over ``solver.memory``, the reference solver's own convolution: slower, never refused. Kernels
+are cached in memory and (fitted ones) on disk, keyed by everything that defines them.
 """
 
 from __future__ import annotations
@@ -22,6 +30,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import math
 import os
 import warnings
 from dataclasses import dataclass, replace
@@ -31,19 +40,31 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .params import ParameterError, SolverSettings, Track
-from .track import modal_propagator, receptance
+from .checks import check_memory
+from .params import SolverSettings, Track
+from .track import green_function, modal_propagator, receptance
 
 #: bump when the algorithm changes, so that old disk-cache entries are not used
-KERNEL_VERSION = 4
+KERNEL_VERSION = 5
 NEAR_STEPS = 32  # fewest exact near weights [-]
-NEAR_SPAN = 0.32e-3  # the exact near weights cover at least this [s]
+#: the exact near weights cover at least this [s]: before it the rail still rings at several kHz, which
+#: tail samples SAMPLE_INTERVAL apart would alias (0.32 ms left errors of 4-7e-3 of the largest weight
+#: between the samples at 60-120 km/h; 0.64 ms, 1e-3)
+NEAR_SPAN = 0.64e-3
 SAMPLE_INTERVAL = 0.1e-3  # spacing of the tail samples (Nyquist 5 kHz, far above the tail's content) [s]
 FIT_SPAN = 0.05  # the tail is fitted on [near, FIT_SPAN] [s]
 MAX_TERMS = 40
 PENCIL_WIDTH = 100  # pencil parameter L (Hua & Sarkar: between the number of terms and N - terms)
 FIT_TOLERANCE = 2e-3  # of the largest weight; the weights themselves are good to ~3e-4
-STATIC_TOLERANCE = 1e-4  # relative, against the residue receptance
+#: largest error of H(Omega) against the receptance, relative to the largest receptance on the grid: the
+#: contact force is the flat's depth over the sum of the wheel's, the contact's and the track's
+#: receptances, so a relative error e of the track's changes the force by less than e. The fewest terms
+#: that reach FREQUENCY_TARGET are taken (each term costs time in every step); failing that, the best
+#: fit within FREQUENCY_TOLERANCE (half the fast solver's 2e-3 force target against the reference)
+FREQUENCY_TARGET = 2e-4
+FREQUENCY_TOLERANCE = 1e-3
+CHECK_FREQUENCIES = 150  # points of the logarithmic check grid [-]
+STATIC_TOLERANCE = 1e-6  # a cached kernel's compliance against the static receptance (the fit pins it)
 
 
 @dataclass(frozen=True)
@@ -59,6 +80,10 @@ class TrackKernel:
     residues : a_k [m/N]
     fit_error : largest misfit on the fitted tail samples, relative to the largest weight [-]
     static_error : relative error of the total compliance against the residue receptance [-]
+    frequency_error : largest error of :meth:`response` against the receptance on the check grid, relative
+        to the largest receptance there [-] (:func:`frequency_error`)
+
+    A kernel without poles is the direct convolution over ``near`` (see the module docstring).
     """
 
     speed: float
@@ -68,6 +93,12 @@ class TrackKernel:
     residues: NDArray[np.complex128]
     fit_error: float
     static_error: float
+    frequency_error: float = math.nan
+
+    @property
+    def direct(self) -> bool:
+        """True for the direct convolution (no recursive tail)."""
+        return self.poles.size == 0
 
     def weights(self, n: int) -> NDArray[np.float64]:
         """The convolution weights c_0 .. c_{n-1} this kernel stands for [m/N]."""
@@ -83,6 +114,19 @@ class TrackKernel:
     def static_compliance(self) -> float:
         """Sum of all weights: the steady displacement under a unit load [m/N]."""
         return float(self.near.sum() + (self.residues / (1.0 - self.poles)).sum().real)
+
+    def response(self, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+        """Discrete transfer function ``H(Omega) = sum_j c_j exp(-i Omega j dt)`` of all the weights [m/N].
+
+        The tail ``c_{N0+i} = Re sum_k a_k zeta_k^i`` sums in closed form: with ``e = exp(-i Omega dt)``,
+        ``e^N0 / 2 sum_k (a_k / (1 - zeta_k e) + conj(a_k) / (1 - conj(zeta_k) e))``.
+        """
+        omega = np.asarray(omega, dtype=float)
+        e = np.exp(-1j * omega * self.dt)[:, None]
+        H = np.exp(-1j * self.dt * omega[:, None] * np.arange(self.near.size)) @ self.near
+        a, z = self.residues[None, :], self.poles[None, :]
+        tail = 0.5 * (a / (1.0 - z * e) + a.conj() / (1.0 - z.conj() * e)).sum(axis=1)
+        return np.asarray(H + e[:, 0] ** self.near.size * tail)
 
 
 def ramp_samples(
@@ -138,26 +182,56 @@ def _pencil_basis(samples: NDArray[np.float64]) -> NDArray[np.complex128]:
     return np.asarray(np.linalg.svd(H, full_matrices=False)[2].conj().T)
 
 
-def _pencil(
-    samples: NDArray[np.float64], basis: NDArray[np.complex128], terms: int
-) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
-    """Matrix-pencil fit ``samples[m] ~ sum_k a_k z_k^m`` with ``terms`` terms; returns (z, a)."""
+def _pencil_poles(basis: NDArray[np.complex128], terms: int) -> NDArray[np.complex128]:
+    """The ``terms`` poles z_k of ``samples[m] ~ sum_k a_k z_k^m`` (matrix pencil, step 2), stable ones only."""
     V = basis[:, :terms]
-    z = np.linalg.eigvals(np.linalg.lstsq(V[:-1], V[1:], rcond=None)[0])
+    z = np.linalg.eigvals(np.linalg.lstsq(V[:-1], V[1:], rcond=None)[0]).astype(np.complex128)
+    return z[np.abs(z) < 1.0]  # a growing term fits noise: dropped, the residues are found without it
+
+
+def _constrained_residues(
+    samples: NDArray[np.float64], z: NDArray[np.complex128], zeta: NDArray[np.complex128], area: float
+) -> NDArray[np.complex128]:
+    """Residues a_k of ``samples[m] ~ Re sum_k a_k z_k^m`` by least squares, subject to the tail's whole
+    area ``Re sum_k a_k / (1 - zeta_k) = area`` (null-space method, with real unknowns Re a, Im a)."""
     A = np.vander(z, samples.size, increasing=True).T
-    a = np.linalg.lstsq(A, samples.astype(complex), rcond=None)[0]
-    return z.astype(np.complex128), a.astype(np.complex128)
+    B = np.hstack([A.real, -A.imag])
+    c = 1.0 / (1.0 - zeta)
+    r = np.concatenate([c.real, -c.imag])
+    x0 = r * (area / (r @ r))
+    Z = np.linalg.svd(r[None, :])[2][1:].T  # an orthonormal basis of the constraint's null space
+    x = x0 + Z @ np.linalg.lstsq(B @ Z, samples - B @ x0, rcond=None)[0]
+    return (x[: z.size] + 1j * x[z.size :]).astype(np.complex128)
+
+
+def check_grid(dt: float) -> NDArray[np.float64]:
+    """Circular frequencies of the frequency check, 0.1 Hz to 1/(4 dt), logarithmic [rad/s]."""
+    return 2 * np.pi * np.geomspace(0.1, 0.25 / dt, CHECK_FREQUENCIES)
+
+
+def discrete_receptance(track: Track, speed: float, dt: float, omega: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """What the weights' transfer function must be: ``alpha(Omega) sinc^2(Omega dt / 2)`` [m/N].
+
+    A piecewise-linear force through the samples ``exp(i Omega n dt)`` is ``exp(i Omega t)`` times the hat
+    function's spectrum ``sinc^2`` (plus images at ``Omega + 2 pi m / dt``, where the rail's receptance is
+    negligible); ``alpha`` is :func:`wheelflat.track.receptance`, from residues.
+    """
+    return np.asarray(receptance(track, speed, omega) * np.sinc(omega * dt / (2 * np.pi)) ** 2)
+
+
+def frequency_error(kern: TrackKernel, truth: NDArray[np.complex128], omega: NDArray[np.float64]) -> float:
+    """Largest ``|H(Omega) - truth|`` over ``omega``, relative to the largest ``|truth|`` [-]."""
+    return float(np.max(np.abs(kern.response(omega) - truth)) / np.max(np.abs(truth)))
 
 
 def fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
-    """Compute the recursive track kernel for (track, speed, dt); see the module docstring.
+    """The track kernel for (track, speed, dt): fitted, else direct (see the module docstring).
 
-    Raises :class:`ParameterError` if no fit within ``FIT_TOLERANCE`` and ``STATIC_TOLERANCE`` is found.
     BLAS runs single-threaded here: the matrices are small, and threads only add overhead (2.5x slower
     with two threads on a 2-core machine).
     """
     with blas_libraries().limit(limits=1):
-        return _fit_kernel(track, speed, settings)
+        return _fit_kernel(track, speed, settings) or direct_kernel(track, speed, settings)
 
 
 @functools.cache
@@ -170,7 +244,8 @@ def blas_libraries() -> Any:
     return ThreadpoolController().select(user_api="blas")
 
 
-def _fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
+def _fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel | None:
+    """The fitted kernel with the fewest terms that passes the checks (module docstring), or None."""
     dt, n_nodes, k_max = settings.dt, settings.wavenumbers, settings.max_wavenumber
     n0 = max(NEAR_STEPS, int(round(NEAR_SPAN / dt)))
     q = max(1, int(round(SAMPLE_INTERVAL / dt)))
@@ -183,32 +258,41 @@ def _fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKe
     tail = (R_tail[:, 2] - 2.0 * R_tail[:, 1] + R_tail[:, 0]) / dt
     scale = float(np.max(np.abs(near)))
     alpha0 = float(receptance(track, speed, 0.0).real)
-    best: TrackKernel | None = None
+    omega = check_grid(dt)
+    truth = discrete_receptance(track, speed, dt, omega)
     basis = _pencil_basis(tail)
+    best: TrackKernel | None = None
     for terms in range(6, MAX_TERMS + 1, 2):
-        z, a = _pencil(tail, basis, terms)
-        if np.any(np.abs(z) >= 1.0):
+        z = _pencil_poles(basis, terms)
+        zeta = z ** (1.0 / q)  # principal root; the frequency check catches a tail with content above it
+        a = _constrained_residues(tail, z, zeta, alpha0 - float(near.sum()))
+        fit = (np.vander(z, tail.size, increasing=True).T @ a).real
+        kern = TrackKernel(speed=float(speed), dt=float(dt), near=near, poles=zeta, residues=a,
+                           fit_error=float(np.max(np.abs(fit - tail)) / scale), static_error=0.0)  # fmt: skip
+        kern = replace(kern, static_error=abs(kern.static_compliance / alpha0 - 1.0),
+                       frequency_error=frequency_error(kern, truth, omega))  # fmt: skip
+        if kern.fit_error >= FIT_TOLERANCE or not kern.frequency_error < FREQUENCY_TOLERANCE:
             continue
-        fit = (a[None, :] * z[None, :] ** np.arange(tail.size)[:, None]).sum(axis=1).real
-        zeta = z ** (1.0 / q)  # principal root: the tail has no content above the decimated Nyquist
-        kern = TrackKernel(
-            speed=float(speed),
-            dt=float(dt),
-            near=near,
-            poles=zeta,
-            residues=a,
-            fit_error=float(np.max(np.abs(fit - tail)) / scale),
-            static_error=0.0,
-        )
-        kern = replace(kern, static_error=abs(kern.static_compliance / alpha0 - 1.0))
-        if best is None or kern.fit_error + kern.static_error < best.fit_error + best.static_error:
-            best = kern
-        if kern.fit_error < FIT_TOLERANCE and kern.static_error < STATIC_TOLERANCE:
+        if kern.frequency_error < FREQUENCY_TARGET:
             return kern
-    raise ParameterError(
-        f"track kernel for speed = {speed * 3.6:g} km/h, dt = {dt:g} s could not be fitted "
-        f"(best misfit {best.fit_error if best else float('nan'):.2g}); use solver='reference'"
-    )
+        if best is None or kern.frequency_error < best.frequency_error:
+            best = kern
+    return best
+
+
+def direct_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
+    """The direct weights over ``settings.memory`` as a kernel without a recursive tail [m/N].
+
+    This is the reference solver's convolution; where it misses the static compliance by more than
+    :data:`wheelflat.checks.MEMORY_TOLERANCE`, a warning says that ``solver.memory`` is short for this track.
+    """
+    G = green_function(track, speed, settings.dt, settings.memory, settings.wavenumbers, settings.max_wavenumber)
+    omega = check_grid(settings.dt)
+    kern = TrackKernel(speed=float(speed), dt=float(settings.dt), near=G.weights,
+                       poles=np.zeros(0, dtype=np.complex128), residues=np.zeros(0, dtype=np.complex128),
+                       fit_error=0.0, static_error=check_memory(G.static_compliance, track, speed))  # fmt: skip
+    truth = discrete_receptance(track, speed, kern.dt, omega)
+    return replace(kern, frequency_error=frequency_error(kern, truth, omega))
 
 
 def cache_dir() -> Path:
@@ -228,20 +312,36 @@ def _key(track: Track, speed: float, settings: SolverSettings) -> str:
         "near": [NEAR_STEPS, NEAR_SPAN],
         "q": SAMPLE_INTERVAL,
         "span": FIT_SPAN,
+        "frequency": [FREQUENCY_TARGET, FREQUENCY_TOLERANCE, CHECK_FREQUENCIES],
     }
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:32]
 
 
+def _digest(arrays: dict[str, Any]) -> str:
+    """SHA-256 of an entry's key and numbers, as written: any change of a byte of them is seen on loading."""
+    h = hashlib.sha256()
+    for name in ("key", "near", "poles", "residues", "fit_error", "static_error", "frequency_error"):
+        value = np.asarray(arrays[name])
+        h.update(f"{name}:{value.dtype.str}:{value.shape}:".encode())
+        h.update(value.tobytes())
+    return h.hexdigest()
+
+
 def _load_checked(path: Path, key: str, track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
-    """The cache entry at ``path``, checked before use: it names the key it was stored under, its arrays have
-    the shapes and types a fit gives, its recursion is stable (|pole| < 1) and its total compliance equals the
-    static receptance from residues (an independent method) to the fit's own tolerance. A cache may make a run
-    faster, never different: any failure raises ValueError, and the caller fits afresh."""
+    """The cache entry at ``path``, checked before use: it names the key it was stored under, its numbers are
+    the ones written (a digest: damage is seen exactly), its arrays have the shapes and types a fit gives, its
+    recursion is stable (|pole| < 1), its total compliance is the static receptance from residues and its
+    transfer function passes the fit's frequency check (independent methods: an entry rewritten whole, digest
+    included, changes no answer by more than the fit's own tolerance). A cache may make a run faster, never
+    different: any failure raises ValueError, and the caller fits afresh."""
     n0 = max(NEAR_STEPS, int(round(NEAR_SPAN / settings.dt)))
     with np.load(path, allow_pickle=False) as f:
-        stored = {name: f[name] for name in ("key", "near", "poles", "residues", "fit_error", "static_error")}
+        names = ("key", "near", "poles", "residues", "fit_error", "static_error", "frequency_error", "digest")
+        stored = {name: f[name] for name in names}
     if str(stored["key"]) != key:
         raise ValueError("it was stored under another key")
+    if str(stored["digest"]) != _digest(stored):
+        raise ValueError("its content is not what was written (digest)")
     near, poles, residues = stored["near"], stored["poles"], stored["residues"]
     if near.dtype != np.float64 or near.shape != (n0,):
         raise ValueError(f"near weights {near.dtype} {near.shape}, expected float64 ({n0},)")
@@ -258,15 +358,23 @@ def _load_checked(path: Path, key: str, track: Track, speed: float, settings: So
     alpha0 = float(receptance(track, speed, 0.0).real)
     if not abs(kern.static_compliance / alpha0 - 1.0) < STATIC_TOLERANCE:
         raise ValueError("its compliance is not the track's static receptance")
-    return kern
+    omega = check_grid(kern.dt)
+    error = frequency_error(kern, discrete_receptance(track, speed, kern.dt, omega), omega)
+    if not error < FREQUENCY_TOLERANCE:
+        raise ValueError(f"its transfer function is {error:.2g} off the track's receptance")
+    return replace(kern, frequency_error=error)
 
 
 def track_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
     """:func:`fit_kernel`, cached in memory and in :func:`cache_dir` (WHEELFLAT_CACHE_DIR=off: memory only).
 
-    Only the settings that define the kernel (dt, wavenumbers, max_wavenumber) are part of the key.
+    Only the settings that define the kernel (dt, wavenumbers, max_wavenumber, and memory for a direct
+    one) are part of the key; direct kernels are not written to disk (they cost what the reference
+    solver's weights cost, and nothing independent could check them on loading).
     """
-    key = SolverSettings(dt=settings.dt, wavenumbers=settings.wavenumbers, max_wavenumber=settings.max_wavenumber)
+    key = SolverSettings(
+        dt=settings.dt, wavenumbers=settings.wavenumbers, max_wavenumber=settings.max_wavenumber, memory=settings.memory
+    )
     return _cached_kernel(track, float(speed), key)
 
 
@@ -281,19 +389,20 @@ def _cached_kernel(track: Track, speed: float, settings: SolverSettings) -> Trac
         except Exception as e:  # whatever is wrong with the entry, the answer comes from a fresh fit
             warnings.warn(f"kernel cache entry {path} is not valid ({e}); computed again", stacklevel=2)
     kern = fit_kernel(track, speed, settings)
-    if use_disk:
+    if use_disk and not kern.direct:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.npz")
-            np.savez(
-                tmp,
-                key=np.array(key),
-                near=kern.near,
-                poles=kern.poles,
-                residues=kern.residues,
-                fit_error=kern.fit_error,
-                static_error=kern.static_error,
-            )
+            entry = {
+                "key": np.array(key),
+                "near": kern.near,
+                "poles": kern.poles,
+                "residues": kern.residues,
+                "fit_error": np.float64(kern.fit_error),
+                "static_error": np.float64(kern.static_error),
+                "frequency_error": np.float64(kern.frequency_error),
+            }
+            np.savez(tmp, digest=np.array(_digest(entry)), **entry)
             os.replace(tmp, path)
         except OSError:
             pass  # a read-only cache is not an error

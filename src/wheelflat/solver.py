@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from .checks import check_run, check_series_memory
+from .checks import check_memory, check_run, check_series_memory
 from .contact import contact_force, linear_stiffness, static_deflection
 from .flat import flat_excitation
 from .metrics import Accumulator, Passages
@@ -76,6 +76,7 @@ def solve_reference(
         green = track_green_function(track, speed, settings)
     elif not (math.isclose(green.dt, dt) and math.isclose(green.speed, speed)):
         raise ParameterError(f"green function is for dt={green.dt:g} s, V={green.speed:g} m/s, not this run")
+    check_memory(green.static_compliance, track, speed)
     n = window_steps(wagon, speed, settings)
     check_series_memory(n, settings)
     t = np.arange(n + 1) * dt

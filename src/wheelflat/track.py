@@ -36,7 +36,6 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-import numpy.polynomial.polynomial as npoly
 from numpy.typing import NDArray
 
 from .params import Track
@@ -77,27 +76,47 @@ def receptance(track: Track, speed: float, omega: FloatArray | float) -> NDArray
         is ``alpha F exp(i Omega t)``.
     """
     om = np.asarray(omega, dtype=float)
-    out = np.empty(om.shape, dtype=complex)
+    Om = om.reshape(-1, 1)
     V = float(speed)
-    EI, m = track.bending_stiffness, track.rail_mass
-    for idx, Om in np.ndenumerate(om):
-        # polynomials in k, coefficients in increasing order; w = Om - V k
-        w = np.array([Om, -V], dtype=complex)
-        kp = np.array([track.pad_stiffness, 0.0], dtype=complex) + 1j * track.pad_damping * w
-        ks = npoly.polysub(
-            npoly.polyadd([track.ballast_stiffness], 1j * track.ballast_damping * w),
-            track.sleeper_mass * npoly.polymul(w, w),
-        )
-        rail = npoly.polyadd(np.array([0, 0, 0, 0, EI], dtype=complex), -m * npoly.polymul(w, w))
-        rail = npoly.polyadd(rail, kp)
-        num = npoly.polyadd(kp, ks)
-        den = npoly.polysub(npoly.polymul(rail, num), npoly.polymul(kp, kp))
-        den = np.trim_zeros(den, "b")
-        num = np.trim_zeros(num, "b")
-        roots = npoly.polyroots(den)
-        dden = npoly.polyder(den)
-        upper = roots[roots.imag > 0]
-        out[idx] = 1j * np.sum(npoly.polyval(upper, num) / npoly.polyval(upper, dden))
+    EI, m, ms = track.bending_stiffness, track.rail_mass, track.sleeper_mass
+    kp0, cp, kb, cb = track.pad_stiffness, track.pad_damping, track.ballast_stiffness, track.ballast_damping
+    # polynomials in k, one row per Omega, coefficients in increasing order; w = Omega - V k
+    one = np.ones_like(Om)
+    kp = np.hstack([kp0 + 1j * cp * Om, -1j * cp * V * one])
+    ks = np.hstack([kb + 1j * cb * Om - ms * Om**2, (2 * ms * Om - 1j * cb) * V, -ms * V**2 * one])
+    rail = np.hstack([kp[:, :1] - m * Om**2, kp[:, 1:] + 2 * m * Om * V, -m * V**2 * one, 0 * one, EI * one])
+    num = _pad(kp, 3) + ks
+    den = _polymul(rail, num) - _pad(_polymul(kp, kp), 7)
+    deg = int(np.max(np.nonzero(np.any(den != 0, axis=0))[0]))  # 6, or 4 when V = 0
+    den = den[:, : deg + 1]
+    companion = np.zeros((Om.shape[0], deg, deg), dtype=complex)
+    companion[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
+    companion[:, :, -1] = -den[:, :deg] / den[:, deg:]
+    roots = np.linalg.eigvals(companion).astype(complex)
+    dden = den[:, 1:] * np.arange(1, deg + 1)
+    terms = _polyval(num, roots) / _polyval(dden, roots)
+    alpha = 1j * np.sum(np.where(roots.imag > 0, terms, 0.0), axis=1)
+    return alpha.reshape(om.shape)
+
+
+def _pad(a: NDArray[np.complex128], n: int) -> NDArray[np.complex128]:
+    """Rows of polynomial coefficients ``a`` padded with zeros to ``n`` coefficients."""
+    return np.pad(a, ((0, 0), (0, n - a.shape[1])))
+
+
+def _polymul(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """Row-wise product of polynomials (coefficients in increasing order)."""
+    out = np.zeros((a.shape[0], a.shape[1] + b.shape[1] - 1), dtype=complex)
+    for i in range(a.shape[1]):
+        out[:, i : i + b.shape[1]] += a[:, i : i + 1] * b
+    return out
+
+
+def _polyval(c: NDArray[np.complex128], x: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """Row-wise values of the polynomials ``c`` (rows) at the points ``x`` (one row of points each), Horner."""
+    out = np.zeros_like(x)
+    for j in range(c.shape[1] - 1, -1, -1):
+        out = out * x + c[:, j : j + 1]
     return out
 
 

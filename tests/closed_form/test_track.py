@@ -28,6 +28,31 @@ def test_static_point_receptance_equals_winkler_closed_form(track):
     assert abs(alpha.imag) < 1e-12 * alpha.real
 
 
+@pytest.mark.parametrize("speed", [0.0, 30.0])
+def test_receptance_by_residues_equals_the_wavenumber_integral(track, speed):
+    # alpha(Omega) = (1/2 pi) int dk / D(k, Omega - k V) (Eq. 16) by adaptive quadrature on the real k axis,
+    # against the residue sum of every frequency at once (one companion matrix per frequency). quad's own
+    # error estimate is below 1e-10 of the value here; 1e-8 leaves margin.
+    from scipy.integrate import quad
+
+    omega = 2 * np.pi * np.array([0.0, 7.0, 80.0, 450.0, 3000.0])
+    alpha = T.receptance(track, speed, omega)
+    for om, a in zip(omega, alpha, strict=True):
+        kk = np.linspace(-60.0, 60.0, 25)  # breakpoints where 1/D has its structure (beta ~ 1.4 rad/m)
+
+        def part(k: float, f=np.real, om=om) -> float:
+            return float(f(1.0 / T.dynamic_stiffness(track, k, om - k * speed)))
+
+        total = 0.0j
+        for f, unit in ((np.real, 1.0), (np.imag, 1j)):
+            pieces = zip(kk[:-1], kk[1:], strict=True)
+            inner = sum(quad(part, lo, hi, args=(f,), epsabs=0, epsrel=1e-12, limit=200)[0] for lo, hi in pieces)
+            tails = quad(part, -np.inf, kk[0], args=(f,), epsabs=0, epsrel=1e-12)[0]
+            tails += quad(part, kk[-1], np.inf, args=(f,), epsabs=0, epsrel=1e-12)[0]
+            total += unit * (inner + tails)
+        assert abs(total / (2 * np.pi) - a) < 1e-8 * abs(a)
+
+
 def test_moving_load_on_undamped_winkler_beam(track):
     # A (nearly) massless, undamped sleeper layer makes the track a Winkler beam. The sleeper mass
     # left (1 kg/m) stiffens the ballast layer by ms (kV)^2 / kb ~ 6e-4 at V = 200 m/s, hence rel=2e-3;

@@ -18,11 +18,16 @@ def test_kernel_against_independent_track_results(track, speed_kmh):
     V = speed_kmh / 3.6
     s = SolverSettings()
     kern = K.fit_kernel(track, V, s)
-    # the whole compliance against the residue receptance (frequency domain, independent of the fit)
-    assert kern.static_compliance == pytest.approx(T.receptance(track, V, 0.0).real, rel=1e-4)
-    assert np.all(np.abs(kern.poles) < 1.0)  # a stable recursion
+    assert not kern.direct and np.all(np.abs(kern.poles) < 1.0)  # a stable recursion
+    # its transfer function against the residue receptance (frequency domain, independent of the fit), on a
+    # grid 4 times denser than the fit's own check and offset from it: within the fit's tolerance
+    omega = 2 * np.pi * np.geomspace(0.13, 0.24 / s.dt, 4 * K.CHECK_FREQUENCIES)
+    truth = T.receptance(track, V, omega) * np.sinc(omega * s.dt / (2 * np.pi)) ** 2
+    assert np.max(np.abs(kern.response(omega) - truth)) < K.FREQUENCY_TOLERANCE * np.max(np.abs(truth))
+    # the static compliance: pinned by the fit to the receptance at rest
+    assert kern.static_compliance == pytest.approx(T.receptance(track, V, 0.0).real, rel=1e-9)
     # its weights against the reference solver's direct weights: the near ones to rounding (same
-    # integrals, propagated in another order), the tail to
+    # integrals, propagated in another order), the tail, at every step (the fit saw every 10th), to
     # 2e-3 of the largest weight (the direct weights carry ~3e-4 of quadrature noise themselves)
     G = T.green_function(track, V, s.dt)
     w = kern.weights(G.weights.size)
@@ -30,19 +35,9 @@ def test_kernel_against_independent_track_results(track, speed_kmh):
     assert np.max(np.abs(w - G.weights)) < 2e-3 * np.max(np.abs(G.weights))
 
 
-def _agree(ref, fast, dt):
-    a, b = ref.metrics, fast.metrics
-    # issue targets: peak and minimum force within 0.2 %, same slip decision, contact loss within 2 steps
-    assert b["contact_force_max_N"] == pytest.approx(a["contact_force_max_N"], rel=2e-3)
-    assert abs(b["contact_force_min_N"] - a["contact_force_min_N"]) <= 2e-3 * a["contact_force_min_N"] + 1e-9
-    assert b["suspension_slipped"] == a["suspension_slipped"]
-    assert b["stick_to_slip_transitions"] == a["stick_to_slip_transitions"]
-    assert abs(b["contact_loss_time_s"] - a["contact_loss_time_s"]) <= 2 * dt + 1e-12
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("law", ["linear", "hertz"])
-def test_speed_sweep_agrees_with_reference(track, law):
+def test_speed_sweep_agrees_with_reference(track, law, agree):
     # 10-120 km/h, loaded and empty, first impact (0.6 revolution); one Green's function per speed
     s = SolverSettings(revolutions=0.6)
     for v in SPEEDS:
@@ -53,7 +48,7 @@ def test_speed_sweep_agrees_with_reference(track, law):
             kw = dict(wagon=wagon, speed=v / 3.6, contact=Contact(law=law), settings=s)
             ref = wheelflat.simulate(solver="reference", green=G, **kw)
             fast = wheelflat.simulate(solver="fast", **kw)
-            _agree(ref, fast, s.dt)
+            agree(ref, fast, s.dt)
 
 
 @pytest.mark.parametrize(
@@ -67,11 +62,11 @@ def test_speed_sweep_agrees_with_reference(track, law):
         ("esx-empty", 120.0, 0.2, "hertz"),
     ],
 )
-def test_paper_cases_agree_with_reference(wagon, speed_kmh, depth_mm, law):
+def test_paper_cases_agree_with_reference(wagon, speed_kmh, depth_mm, law, agree):
     kw = dict(wagon=wagon, speed=speed_kmh / 3.6, flat=Flat(depth=depth_mm * 1e-3), contact=law)
     ref = wheelflat.simulate(solver="reference", **kw)
     fast = wheelflat.simulate(solver="fast", **kw)
-    _agree(ref, fast, ref.settings.dt)
+    agree(ref, fast, ref.settings.dt)
     # and the whole force history, not only its extremes: within 1e-3 of the peak
     assert np.max(np.abs(fast.series["Q"] - ref.series["Q"])) < 1e-3 * ref.metrics["contact_force_max_N"]
 

@@ -223,9 +223,15 @@ def _cache_entry(tmp_path, monkeypatch):
     return K, track, s, fresh, path
 
 
-def _rewrite(path, **changes):
+def _rewrite(path, digest=True, **changes):
+    """Rewrite a cache entry with ``changes``, as a well-formed entry whose digest matches (``digest``), so
+    that only the physics checks can see the change, or with the digest of the old content."""
+    from wheelflat.kernel import _digest
+
     with np.load(path) as f:
         arrays = {k: f[k] for k in f.files} | changes
+    if digest:
+        arrays["digest"] = np.array(_digest(arrays))
     np.savez(path.with_suffix(""), **arrays)  # savez adds .npz
 
 
@@ -241,6 +247,8 @@ def _rewrite(path, **changes):
         lambda p: _rewrite(p, poles=np.load(p)["poles"] * 0 + 1.01),
         lambda p: _rewrite(p, near=np.load(p)["near"][:5]),
         lambda p: _rewrite(p, poles=np.load(p)["poles"].real),
+        lambda p: _rewrite(p, digest=False, residues=np.load(p)["residues"] * (1 + 1e-9)),
+        lambda p: _rewrite(p, residues=np.load(p)["residues"] * (1 + 1e-4)),  # a digest that matches
     ],
 )
 def test_a_damaged_kernel_cache_entry_is_computed_again(damage, tmp_path, monkeypatch):
@@ -257,6 +265,65 @@ def test_a_damaged_kernel_cache_entry_is_computed_again(damage, tmp_path, monkey
         warnings.simplefilter("error")  # the entry was rewritten: no warning the next time
         assert np.array_equal(K.track_kernel(track, 25.0, s).residues, fresh.residues)
     K._cached_kernel.cache_clear()
+
+
+@settings(max_examples=60, deadline=None)
+@given(data=st.data())
+def test_no_kernel_cache_content_changes_an_answer(data, tmp_path_factory):
+    # property: damage of any bytes of an entry (a digest sees it) gives the fresh kernel, bit for bit; an
+    # entry rewritten whole with rescaled or shifted numbers and a matching digest is refused by the physics
+    # checks, or (a change within them) moves the peak force by less than the fit's 1e-3 tolerance
+    import warnings
+
+    from wheelflat import kernel as K
+
+    tmp = tmp_path_factory.mktemp("c")
+    mp = pytest.MonkeyPatch()
+    mp.setenv("WHEELFLAT_CACHE_DIR", str(tmp))
+    try:
+        track, s, V = presets.track("ballasted-concrete"), SolverSettings(revolutions=0.6), 25.0
+        base = getattr(test_no_kernel_cache_content_changes_an_answer, "base", None)
+        if base is None:  # one fit and one run for all examples
+            K._cached_kernel.cache_clear()
+            fresh = K.track_kernel(track, V, s)
+            (entry,) = tmp.glob("kernel-*.npz")
+            peak = wheelflat.simulate(speed=V, settings=s, metrics_only=True).metrics["contact_force_max_N"]
+            base = test_no_kernel_cache_content_changes_an_answer.base = (fresh, entry.read_bytes(), entry.name, peak)
+        fresh, content, name, peak = base
+        path = tmp / name
+        if data.draw(st.booleans(), label="bytes damaged"):
+            text = bytearray(content)
+            for _ in range(data.draw(st.integers(1, 5))):
+                text[data.draw(st.integers(0, len(text) - 1))] = data.draw(st.integers(0, 255))
+            path.write_bytes(bytes(text))
+            K._cached_kernel.cache_clear()
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                got = K.track_kernel(track, V, s)
+            for field in ("near", "poles", "residues"):
+                assert np.array_equal(getattr(got, field), getattr(fresh, field))
+            return
+        path.write_bytes(content)
+        field = data.draw(st.sampled_from(["near", "poles", "residues"]))
+        with np.load(path) as f:
+            value = f[field]
+        i = data.draw(st.integers(0, value.size - 1))
+        factor = data.draw(st.one_of(st.floats(0.5, 2.0), st.floats(1 - 1e-3, 1 + 1e-3)))
+        value = value.copy()
+        value[i] *= factor
+        _rewrite(path, **{field: value})
+        K._cached_kernel.cache_clear()
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            got = K.track_kernel(track, V, s)
+            new = wheelflat.simulate(speed=V, settings=s, metrics_only=True).metrics["contact_force_max_N"]
+        assert abs(new / peak - 1) < 1e-3
+        assert got.frequency_error < K.FREQUENCY_TOLERANCE
+    finally:
+        mp.undo()
+        from wheelflat import kernel as K
+
+        K._cached_kernel.cache_clear()
 
 
 # ---- a full disk is said as such ------------------------------------------------------------------------------

@@ -393,7 +393,7 @@ def _cached_kernel(track: Track, speed: float, settings: SolverSettings) -> Trac
         try:
             path.parent.mkdir(parents=True, exist_ok=True)
             tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.npz")
-            entry = {
+            entry: dict[str, Any] = {
                 "key": np.array(key),
                 "near": kern.near,
                 "poles": kern.poles,

@@ -23,6 +23,13 @@ STEPS_PER_FLAT_PASSAGE = 40
 CRITICAL_SPEED_LIMIT = 0.7
 #: ... and one above this fraction is warned about
 CRITICAL_SPEED_WARNING = 0.5
+#: time steps the fast solver marches per second, for the estimate of a long run or study (the 2-core
+#: machine of CI: about 4 M/s, linear or Hertz, with the preset track's 8 tail terms; 2.4 M/s with 40)
+STEPS_PER_SECOND = 4e6
+#: the reference solver's steps per second (a Python loop: about 30 us a step, whatever the memory)
+REFERENCE_STEPS_PER_SECOND = 3e4
+#: a run or study estimated to take longer than this says so before it starts [s]
+LONG_RUN = 60.0
 #: kept convolution weights that miss the track's static compliance by more than this are warned about
 MEMORY_TOLERANCE = 1e-3
 #: time series of one run: arrays of 8 bytes per step
@@ -146,3 +153,16 @@ def check_memory(compliance: float, track: Track, speed: float) -> float:
             stacklevel=3,
         )
     return error
+
+
+def run_seconds(steps: float, solver: str = "fast") -> float:
+    """Estimated time of a march of ``steps`` time steps with ``solver`` on one core [s]."""
+    return steps / (STEPS_PER_SECOND if solver == "fast" else REFERENCE_STEPS_PER_SECOND)
+
+
+def duration(seconds: float) -> str:
+    """``seconds`` [s] in words: s, min, h or days."""
+    for unit, size in (("days", 86400), ("h", 3600), ("min", 60)):
+        if seconds >= 2 * size:
+            return f"{seconds / size:.0f} {unit}"
+    return f"{seconds:.0f} s"

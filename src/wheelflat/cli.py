@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import errno
 import json
+import math
 import signal
 import sys
 import traceback
@@ -18,7 +19,7 @@ import typer
 
 from . import __version__, presets
 from ._signals import INTERRUPTED
-from .params import Contact, EnvironmentFault, Flat, NumericalError, ParameterError, SolverSettings
+from .params import Contact, EnvironmentFault, Flat, NumericalError, ParameterError, SolverSettings, Wagon
 
 # rich_markup_mode=None: click's own help layout, which keeps the units in square brackets ("[km/h]") that
 # rich would read as markup, and shows flags as flags
@@ -84,6 +85,22 @@ SET_HELP = (
 )
 
 
+def _say_if_long(wagon: Wagon, speed_kmh: float, settings: SolverSettings, solver: str) -> None:
+    """Before a run that would take more than ``LONG_RUN``, say how many steps and about how long (stderr)."""
+    from .checks import LONG_RUN, REFERENCE_STEPS_PER_SECOND, STEPS_PER_SECOND, duration, run_seconds
+    from .solver import window_steps
+
+    if not (isinstance(speed_kmh, float | int) and math.isfinite(speed_kmh) and speed_kmh > 0):
+        return  # simulate() refuses it, in its own words
+    steps = window_steps(wagon, speed_kmh / 3.6, settings)
+    seconds = run_seconds(steps, solver)
+    if seconds > LONG_RUN:
+        rate = STEPS_PER_SECOND if solver == "fast" else REFERENCE_STEPS_PER_SECOND
+        more = "; more where the track's memory takes the direct convolution" if solver == "fast" else ""
+        print(f"run: {steps:.3g} time steps: about {duration(seconds)} at {rate / 1e6:g} M steps/s{more}",
+              file=sys.stderr)  # fmt: skip
+
+
 @app.command()
 def run(
     ctx: typer.Context,
@@ -146,13 +163,15 @@ def run(
     for group, preset in (("wagon", wagon), ("track", track)):
         if preset is not None:  # the command line wins over the file
             params.presets[group] = preset
+    the_wagon, settings = params.wagon(), params.settings(revolutions=revolutions, dt=dt)
+    _say_if_long(the_wagon, speed, settings, solver)
     res = simulate(
-        wagon=params.wagon(),
+        wagon=the_wagon,
         track=params.track(),
         speed_kmh=speed,
         flat=Flat(depth=flat_depth * 1e-3, length=flat_length * 1e-3),
         contact=params.contact(law),
-        settings=params.settings(revolutions=revolutions, dt=dt),
+        settings=settings,
         solver=solver,
         metrics_only=metrics_only,
     )

@@ -11,6 +11,7 @@ truncated direct convolution. Tests hold it to the reference.
 from __future__ import annotations
 
 import math
+import threading
 from typing import Any
 
 import numpy as np
@@ -26,6 +27,11 @@ from .solver import window_steps
 # columns of the series array
 T_Q, T_ZC, T_ZW, T_VC, T_VW, T_RAIL, T_R, T_FR, T_AC, T_AW, T_STUCK = range(11)
 
+
+#: a march looks at its stop flag every CHECK_EVERY + 1 steps (a few ms of work)
+CHECK_EVERY = 0xFFFF
+#: a march of more steps than this runs in a thread that Ctrl-C can stop (a compiled loop holds off signals)
+THREAD_STEPS = 2_000_000
 
 #: slots of the metrics array filled by the march (see metrics.Accumulator for their definitions)
 (M_QMAX, M_QMIN, M_DQMAX, M_LOSS, M_ACC, M_SLIPPED, M_TRANSITIONS, M_BAD_STEP, M_LOSS_LONGEST, M_LOSS_COUNT,
@@ -70,6 +76,7 @@ def _march(
     series: np.ndarray,
     keep: bool,
     metrics: np.ndarray,
+    stop: np.ndarray,
 ) -> None:
     M = mc + mw
     n0 = near.size
@@ -106,6 +113,9 @@ def _march(
         series[0, T_Q] = Qo
         series[0, T_STUCK] = 1.0
     for i in range(1, n + 1):
+        if (i & CHECK_EVERY) == 0 and stop[0]:  # asked to stop (Ctrl-C, see _run_march)
+            metrics[M_BAD_STEP] = -2.0
+            return
         # Eqs. (13)-(15)
         xi = speed * (i * dt) / (2.0 * math.pi * radius)
         whole = math.floor(xi)
@@ -262,7 +272,26 @@ def warm_up() -> None:
     poles = np.zeros(1, dtype=np.complex128)
     metrics = np.zeros(N_METRICS)
     _march(1, 1e-5, 1.0, 0.5, 0.0, 0.01, 1e5, True, 1e9, 1e11, 1e-4, near, poles, poles.copy(),
-           1e4, 1e3, 1e6, 0.3, 0.3, 1e5, 0, np.zeros((1, 11)), False, metrics)  # fmt: skip
+           1e4, 1e3, 1e6, 0.3, 0.3, 1e5, 0, np.zeros((1, 11)), False, metrics, np.zeros(1, dtype=np.bool_))  # fmt: skip
+
+
+def _run_march(n: int, *args: Any) -> None:
+    """``_march(n, *args)``; a long one in a thread (the loop releases the GIL), so that Ctrl-C, which only
+    the main thread receives, raises KeyboardInterrupt within a few ms: the loop is told to stop, and
+    waited for, so that nothing is left running."""
+    stop = np.zeros(1, dtype=np.bool_)
+    if n <= THREAD_STEPS or threading.current_thread() is not threading.main_thread():
+        _march(n, *args, stop)  # type: ignore[call-arg]
+        return
+    worker = threading.Thread(target=_march, args=(n, *args, stop), name="wheelflat-march", daemon=True)
+    worker.start()
+    try:
+        while worker.is_alive():
+            worker.join(0.2)
+    except BaseException:
+        stop[0] = True
+        worker.join()
+        raise
 
 
 def solve_fast(
@@ -301,7 +330,7 @@ def solve_fast(
     series = np.zeros((n + 1 if keep_series else 1, 11))
     metrics = np.zeros(N_METRICS)
     passages = Passages.of(wagon.wheel_radius, flat.length, settings.revolutions)
-    _march(
+    _run_march(
         n,
         settings.dt,
         float(speed),

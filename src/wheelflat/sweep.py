@@ -35,7 +35,7 @@ import numpy as np
 
 from . import __version__, presets
 from ._signals import interrupts_checked, interrupts_deferred
-from .checks import check_run
+from .checks import LONG_RUN, STEPS_PER_SECOND, check_run, duration, run_seconds
 from .cluster import checked_start_method, checked_workers, connect, heap_frozen, import_in_background
 from .contact import linear_stiffness
 from .fast import solve_fast
@@ -277,18 +277,6 @@ class SweepReport:
 #: most cases a study may have unless asked (``max_cases``, ``--max-cases``): a slipped range step would
 #: otherwise build millions of cases before anything is said
 MAX_CASES = 1_000_000
-#: time steps a worker marches per second, for the estimate of a long study (the fast solver on the 2-core
-#: machine of CI: 5-8 M/s linear, 4-5 M/s Hertz; the estimate takes the lower)
-STEPS_PER_SECOND = 4e6
-#: a study estimated to take longer than this says so before it starts [s]
-LONG_STUDY = 60.0
-
-
-def _duration(seconds: float) -> str:
-    for unit, size in (("days", 86400), ("h", 3600), ("min", 60)):
-        if seconds >= 2 * size:
-            return f"{seconds / size:.0f} {unit}"
-    return f"{seconds:.0f} s"
 
 
 def _describe(case: dict[str, Any]) -> str:
@@ -376,10 +364,10 @@ def run_sweep(
         params.append(p)
     keys = [case_key(*p, s) for p in params]
     steps = sum(window_steps(p[0], p[4], s) for p in params)
-    seconds = steps / STEPS_PER_SECOND / (n_workers or 1)
-    if seconds > LONG_STUDY and not quiet:
+    seconds = run_seconds(steps) / (n_workers or 1)
+    if seconds > LONG_RUN and not quiet:
         on = f"{n_workers} worker{'s' * (n_workers != 1)}" if n_workers else "one worker (divide by their number)"
-        print(f"sweep: {len(cases):,} cases, {steps:.3g} time steps: about {_duration(seconds)} on {on}, "
+        print(f"sweep: {len(cases):,} cases, {steps:.3g} time steps: about {duration(seconds)} on {on}, "
               f"at {STEPS_PER_SECOND / 1e6:g} M steps/s each", file=sys.stderr)  # fmt: skip
     store = CaseStore(out)
     done = store.load()

@@ -200,3 +200,30 @@ def test_run_png_zooms_on_the_impact_and_labels_the_peak():
     for ax in fig.axes:  # legends sit above the axes, outside the curves
         legend = ax.get_legend()
         assert legend is not None and legend.get_bbox_to_anchor().y0 >= ax.get_window_extent().y1 - 1
+
+
+def test_a_long_run_says_how_long_and_stops_at_ctrl_c(tmp_path):
+    # a run estimated above a minute says so before it starts; Ctrl-C in its compiled loop (which holds off
+    # signals) ends it within a second or two, with the one-line message, and leaves no thread or process
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    env = os.environ | {"WHEELFLAT_CACHE_DIR": str(tmp_path)}
+    cmd = [sys.executable, "-m", "wheelflat", "run", "--speed", "0.5", "--revolutions", "200", "--metrics-only"]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    try:
+        line = p.stderr.readline()
+        assert line.startswith("run: 4.52e+08 time steps: about ") and "M steps/s" in line
+        time.sleep(4.0)  # the kernel is fitted (about 1 s) and the march has begun
+        assert p.poll() is None
+        t0 = time.monotonic()
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=30)
+        assert time.monotonic() - t0 < 5.0
+    finally:
+        p.kill()
+    assert p.returncode in (-signal.SIGINT, 130)
+    assert err.strip().splitlines() == ["interrupted; files being written were left as they were"]

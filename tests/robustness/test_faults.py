@@ -428,7 +428,7 @@ def test_a_long_study_says_how_long_before_it_starts(tmp_path, monkeypatch, caps
     import wheelflat.sweep
     from wheelflat.sweep import run_sweep
 
-    monkeypatch.setattr(wheelflat.sweep, "LONG_STUDY", 0.0)
+    monkeypatch.setattr(wheelflat.sweep, "LONG_RUN", 0.0)
     run_sweep(build_spec(options={"speed": "60,120"}, settings={"revolutions": 0.6}), tmp_path / "s.nc", workers=1)
     err = capsys.readouterr().err
     import math

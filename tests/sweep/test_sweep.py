@@ -504,3 +504,41 @@ def test_a_scheduler_without_workers_and_one_that_cannot_be_reached(tmp_path, ca
     finally:
         scheduler.terminate()
         scheduler.wait(timeout=30)
+
+
+@pytest.mark.slow
+def test_a_scheduler_lost_mid_study_is_said_in_one_line_and_keeps_the_finished_cases(tmp_path):
+    sched_file = tmp_path / "scheduler.json"
+    env = os.environ | {"PYTHONWARNINGS": "ignore"}
+    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]  # fmt: skip
+    try:
+        t0 = time.time()
+        while not sched_file.exists() and time.time() - t0 < 30:
+            time.sleep(0.1)
+        address = json.loads(sched_file.read_text())["address"]
+        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file",
+                                       str(sched_file), "--nthreads", "1", "--no-nanny", "--no-dashboard"],
+                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))  # fmt: skip
+        from distributed import Client
+
+        with Client(address) as c:
+            c.wait_for_workers(1, timeout=60)
+        out = tmp_path / "remote.nc"
+        proc = _cli("sweep", "--out", str(out), "--scheduler", address, "--batch-size", "1", *MID)
+        store = CaseStore(out)
+        _wait_for_lines(store.path, 3, proc)
+        procs[0].kill()  # the scheduler dies mid-study
+        _, err = proc.communicate(timeout=120)
+        assert proc.returncode == 2, err
+        lines = err.strip().splitlines()
+        assert len(lines) == 1 and "the Dask scheduler was lost mid-study" in lines[0], err
+        assert "run the same command again" in lines[0]
+        kept = len(store.load())
+        assert kept >= 3 and f"{kept} finished cases" in lines[0]
+        assert not out.exists()  # no study file from a part of the cases
+    finally:
+        for p in procs:
+            p.kill()
+            p.wait()

@@ -36,7 +36,14 @@ import numpy as np
 from . import __version__, presets
 from ._signals import interrupts_checked, interrupts_deferred
 from .checks import LONG_RUN, STEPS_PER_SECOND, check_run, duration, run_seconds
-from .cluster import checked_start_method, checked_workers, connect, heap_frozen, import_in_background
+from .cluster import (
+    checked_start_method,
+    checked_workers,
+    connect,
+    heap_frozen,
+    import_in_background,
+    quiet_distributed,
+)
 from .contact import linear_stiffness
 from .fast import solve_fast
 from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
@@ -399,7 +406,7 @@ def run_sweep(
             _write_atomic(csv_path, lambda p: df.to_csv(p, float_format="%.9g"))
             files.append(str(csv_path))
         return SweepReport(len(cases), 0, reused, time.perf_counter() - t0, files)
-    with interrupts_checked() as check, heap_frozen():
+    with interrupts_checked() as check, heap_frozen(), quiet_distributed():
         if todo:
             open_client = functools.partial(connect, workers, scheduler, start_method)
             _compute(todo, keys, params, s, store, open_client, batch_size, quiet, reused, len(cases), check,

@@ -264,6 +264,8 @@ def _fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKe
     best: TrackKernel | None = None
     for terms in range(6, MAX_TERMS + 1, 2):
         z = _pencil_poles(basis, terms)
+        if z.size == 0:
+            continue
         zeta = z ** (1.0 / q)  # principal root; the frequency check catches a tail with content above it
         a = _constrained_residues(tail, z, zeta, alpha0 - float(near.sum()))
         fit = (np.vander(z, tail.size, increasing=True).T @ a).real

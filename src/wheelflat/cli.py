@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import errno
 import json
-import math
 import signal
 import sys
 import traceback
@@ -19,7 +18,7 @@ import typer
 
 from . import __version__, presets
 from ._signals import INTERRUPTED
-from .params import Contact, EnvironmentFault, Flat, NumericalError, ParameterError, SolverSettings, Wagon
+from .params import Contact, EnvironmentFault, Flat, NumericalError, ParameterError, SolverSettings, Track, Wagon
 
 # rich_markup_mode=None: click's own help layout, which keeps the units in square brackets ("[km/h]") that
 # rich would read as markup, and shows flags as flags
@@ -85,14 +84,29 @@ SET_HELP = (
 )
 
 
-def _say_if_long(wagon: Wagon, speed_kmh: float, settings: SolverSettings, solver: str) -> None:
-    """Before a run that would take more than ``LONG_RUN``, say how many steps and about how long (stderr)."""
-    from .checks import LONG_RUN, REFERENCE_STEPS_PER_SECOND, STEPS_PER_SECOND, duration, run_seconds
+def _say_if_long(
+    wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed_kmh: float, settings: SolverSettings,
+    solver: str, metrics_only: bool,
+) -> None:  # fmt: skip
+    """Before a run that would take more than ``LONG_RUN``, say how many steps and about how long (stderr);
+    a run that will be refused is refused first (the solvers' own checks), so that nothing is announced."""
+    from .api import running_speed
+    from .checks import (
+        LONG_RUN,
+        REFERENCE_STEPS_PER_SECOND,
+        STEPS_PER_SECOND,
+        check_run,
+        check_series_memory,
+        duration,
+        run_seconds,
+    )
     from .solver import window_steps
 
-    if not (isinstance(speed_kmh, float | int) and math.isfinite(speed_kmh) and speed_kmh > 0):
-        return  # simulate() refuses it, in its own words
-    steps = window_steps(wagon, speed_kmh / 3.6, settings)
+    V = running_speed(None, speed_kmh)
+    check_run(wagon, track, contact, flat, V, settings)
+    steps = window_steps(wagon, V, settings)
+    if not metrics_only:
+        check_series_memory(steps, settings)
     seconds = run_seconds(steps, solver)
     if seconds > LONG_RUN:
         rate = STEPS_PER_SECOND if solver == "fast" else REFERENCE_STEPS_PER_SECOND
@@ -163,18 +177,16 @@ def run(
     for group, preset in (("wagon", wagon), ("track", track)):
         if preset is not None:  # the command line wins over the file
             params.presets[group] = preset
-    the_wagon, settings = params.wagon(), params.settings(revolutions=revolutions, dt=dt)
-    _say_if_long(the_wagon, speed, settings, solver)
-    res = simulate(
-        wagon=the_wagon,
-        track=params.track(),
-        speed_kmh=speed,
-        flat=Flat(depth=flat_depth * 1e-3, length=flat_length * 1e-3),
-        contact=params.contact(law),
-        settings=settings,
-        solver=solver,
-        metrics_only=metrics_only,
-    )
+    case: dict[str, Any] = {
+        "wagon": params.wagon(),
+        "track": params.track(),
+        "flat": Flat(depth=flat_depth * 1e-3, length=flat_length * 1e-3),
+        "contact": params.contact(law),
+        "settings": params.settings(revolutions=revolutions, dt=dt),
+    }
+    if solver in ("fast", "reference"):  # simulate() refuses another in its own words
+        _say_if_long(**case, speed_kmh=speed, solver=solver, metrics_only=metrics_only)
+    res = simulate(**case, speed_kmh=speed, solver=solver, metrics_only=metrics_only)
     files: list[str] = []
     if out is not None:
         files = [str(p) for p in res.save(out, csv=csv, replace=force)]  # checked again as they are written

@@ -133,8 +133,21 @@ def _march(
             s_re[kk] = re
             s_im[kk] = im
             hist += re
-        for j in range(1, n0):
-            hist += near[j] * buf[pos + n0 - j]
+        # four partial sums: a single running sum makes every add wait for the one before (no SIMD without
+        # fastmath); the order is fixed, so the result is the same on every run
+        base = pos + n0
+        h0 = h1 = h2 = h3 = 0.0
+        j = 1
+        while j + 3 < n0:
+            h0 += near[j] * buf[base - j]
+            h1 += near[j + 1] * buf[base - j - 1]
+            h2 += near[j + 2] * buf[base - j - 2]
+            h3 += near[j + 3] * buf[base - j - 3]
+            j += 4
+        while j < n0:
+            h0 += near[j] * buf[base - j]
+            j += 1
+        hist += (h0 + h1) + (h2 + h3)
         # velocity Verlet: kick, drift (vehicle.WagonModel.step)
         v_start = vc - vw
         u_start = zc - zw

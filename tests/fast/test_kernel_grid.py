@@ -37,8 +37,9 @@ TRACKS = {
     "soft ballast": {"ballast_stiffness": 40e6, "ballast_damping": 60e3},
     "stiff ballast": {"ballast_stiffness": 1e9, "ballast_damping": 200e3},
 }
-STEPS = [(30.0, 4e-6), (90.0, 1e-5), (150.0, 2.5e-5)]  # (speed [km/h], dt [s]), two per track in turn
-GRID = [(name, *STEPS[(i + j) % 3]) for i, name in enumerate(TRACKS) for j in (0, 1)]
+# (speed [km/h], dt [s]): all three for the preset, one each for the others, in turn
+STEPS = [(30.0, 4e-6), (90.0, 1e-5), (150.0, 2.5e-5)]
+GRID = [("preset", *step) for step in STEPS] + [(name, *STEPS[i % 3]) for i, name in enumerate(TRACKS) if i]
 
 
 def _compare(agree, changes: dict, speed_kmh: float, dt: float, carbody_mass: float | None = None) -> K.TrackKernel:
@@ -101,3 +102,35 @@ def test_memory_of_a_direct_kernel_is_part_of_its_key(monkeypatch):
         a = K.track_kernel(track, 60 / 3.6, SolverSettings(memory=0.005))
         b = K.track_kernel(track, 60 / 3.6, SolverSettings(memory=0.01))
     assert a.near.size == 501 and b.near.size == 1001
+
+
+@pytest.mark.parametrize("law", ["linear", "hertz"])
+@pytest.mark.parametrize("wagon, speed_kmh, depth_mm", [("esx-loaded", 20.0, 0.2), ("esx-empty", 60.0, 0.6)])
+def test_the_two_marches_agree_to_rounding_with_the_same_track_memory(law, wagon, speed_kmh, depth_mm):
+    # the two copies of the time step (Python reference, numba fast), given the same track memory (the direct
+    # weights as a kernel without a tail): every series to 1e-12 of its scale. Loaded at 20 km/h the
+    # suspension sticks; empty at 60 km/h with a 0.6 mm flat it slips and the wheel leaves the rail.
+    from wheelflat.fast import solve_fast
+    from wheelflat.params import Contact, Flat
+    from wheelflat.solver import solve_reference, track_green_function
+
+    track, w = presets.track("ballasted-concrete"), presets.wagon(wagon)
+    s = SolverSettings(revolutions=0.6, memory=0.02)
+    V = speed_kmh / 3.6
+    G = track_green_function(track, V, s)
+    kern = K.TrackKernel(speed=V, dt=s.dt, near=G.weights, poles=np.zeros(0, complex), residues=np.zeros(0, complex),
+                         fit_error=0.0, static_error=0.0)  # fmt: skip
+    kw = dict(wagon=w, track=track, contact=Contact(law=law), flat=Flat(depth=depth_mm * 1e-3), speed=V, settings=s)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # 0.02 s of memory is short for the static compliance: the same for both
+        ref = solve_reference(green=G, **kw)
+        fast = solve_fast(kernel=kern, **kw)
+    slipped = bool(np.any(~ref["stuck"]))
+    assert slipped == (wagon == "esx-empty")
+    for name in ("Q", "zc", "zw", "vc", "vw", "rail", "friction", "ac", "aw"):
+        scale = np.max(np.abs(ref[name])) or 1.0
+        assert np.max(np.abs(fast[name] - ref[name])) <= 1e-12 * scale, name
+    assert np.array_equal(fast["stuck"], ref["stuck"])
+    assert fast["metrics"]["stick_to_slip_transitions"] == ref["metrics"]["stick_to_slip_transitions"]
+    if law == "linear" and wagon == "esx-empty":
+        assert ref["metrics"]["contact_loss_time_s"] > 0

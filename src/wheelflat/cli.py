@@ -460,9 +460,3 @@ def main(argv: list[str] | None = None, *, program: bool = False) -> int:
             return exit_code
         return _internal_error(e, debug)
     return 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    from .__main__ import program
-
-    program()

@@ -98,11 +98,11 @@ def save_figure(fig: Any, path: Any) -> None:
     """Save a figure as PNG atomically (temporary name, then rename) and close it."""
     from pathlib import Path
 
-    from .results import _write_atomic
+    from ._io import write_atomic
 
     plt = _pyplot()
     try:
-        _write_atomic(Path(path), lambda p: fig.savefig(p, dpi=120, format="png"))
+        write_atomic(Path(path), lambda p: fig.savefig(p, dpi=120, format="png"))
     finally:
         plt.close(fig)
 

@@ -16,11 +16,12 @@ import numpy as np
 import pandas as pd
 
 from . import __version__, plots, presets
+from ._io import write_atomic
 from .api import simulate
 from .contact import linear_stiffness
 from .flat import flat_excitation
 from .params import Contact, Flat, ParameterError, SolverSettings
-from .results import Result, _write_atomic
+from .results import Result
 
 SPEEDS_KMH = np.arange(10.0, 121.0, 10.0)
 FIG5_REVOLUTIONS = 1.48
@@ -65,7 +66,7 @@ def _case_args(
 
 
 def _write_csv(df: pd.DataFrame, path: Path) -> None:
-    _write_atomic(path, lambda p: df.to_csv(p, float_format="%.9g"))
+    write_atomic(path, lambda p: df.to_csv(p, float_format="%.9g"))
 
 
 def _series_frame(res: Result, names: list[str]) -> pd.DataFrame:
@@ -218,7 +219,7 @@ def reproduce(
         )
     fig = plots.figure_speed(SPEEDS_KMH, curves, "Fig. 8: speed study, 2l = 60 mm, e = 0.2 mm")
     plots.save_figure(fig, out / "fig8.png")
-    _write_atomic(out / "fig8.csv", lambda p: table.to_csv(p, index=False, float_format="%.9g"))
+    write_atomic(out / "fig8.csv", lambda p: table.to_csv(p, index=False, float_format="%.9g"))
     written += [out / f"fig{i}.{ext}" for i in (5, 6, 7, 8) for ext in ("png", "csv")]
 
     loaded = table[table["wagon"] == "esx-loaded"]
@@ -229,14 +230,14 @@ def reproduce(
         lock_speed = locking_speed("esx-loaded", float(locked.max()), float(slipping.min()), 0.5, s, solver)
 
     text = _summary(results, table, lock_speed, s, solver)
-    _write_atomic(out / "summary.md", lambda p: p.write_text(text))
+    write_atomic(out / "summary.md", lambda p: p.write_text(text))
     meta = {
         "wheelflat_version": __version__,
         "solver": solver,
         "settings": s.to_dict(),
         "locking_speed_km_h": lock_speed,
     }
-    _write_atomic(out / "reproduce.json", lambda p: p.write_text(json.dumps(meta, indent=2) + "\n"))
+    write_atomic(out / "reproduce.json", lambda p: p.write_text(json.dumps(meta, indent=2) + "\n"))
     written += [out / "summary.md", out / "reproduce.json"]
     return written
 

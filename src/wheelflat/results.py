@@ -2,11 +2,7 @@
 
 from __future__ import annotations
 
-import errno
 import json
-import os
-import shutil
-import tempfile
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import __version__
+from . import __version__, _io
 from .metrics import METRICS, WINDOW_TOLERANCE, Passages
 from .params import Contact, Flat, SolverSettings, Track, Wagon
 
@@ -43,73 +39,6 @@ VARIABLES: dict[str, tuple[str, str]] = {
 LARGE_FILE = 200e6
 #: characters a value takes in the CSV, "%.9g" and a comma, on average (measured on runs: 13-17) [bytes]
 CSV_BYTES_PER_VALUE = 16
-
-
-def _write_atomic(path: Path, write: Any) -> None:
-    """Call ``write(tmp_path)`` then rename the temporary file onto ``path``."""
-    _write_atomic_many([(path, write)])
-
-
-#: a folder with less free space than this after a failed write is taken as full [bytes]
-FULL_DISK = 1 << 20
-
-
-def write_error(e: Exception, path: Path) -> OSError:
-    """An OSError naming ``path`` for a failed write, whatever the writer raised (netCDF says "HDF error" for a
-    full disk): the command line reports it in one line as the environment's fault, not as a bug."""
-    try:
-        full = shutil.disk_usage(path.parent).free < FULL_DISK
-    except OSError:
-        full = False
-    if full or (isinstance(e, OSError) and e.errno in (errno.ENOSPC, errno.EDQUOT)):
-        return OSError(errno.ENOSPC, "No space left on device", str(path))
-    if isinstance(e, OSError):
-        return OSError(e.errno, e.strerror or str(e), str(path))
-    return OSError(errno.EIO, f"{type(e).__name__}: {e}", str(path))
-
-
-def _write_atomic_many(items: list[tuple[Path, Any]], replace: bool = True) -> None:
-    """Write every file to a temporary name beside it, then rename them all into place.
-
-    An interruption before the renames leaves every old file (or none) and no temporary file. With
-    ``replace=False`` no existing file is replaced, not even one that another process wrote while this one
-    worked: each is linked into place, which fails where the name exists (then none of them is kept).
-    """
-    temps: list[tuple[str, Path]] = []
-    try:
-        for path, write in items:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-            os.close(fd)
-            temps.append((tmp, path))
-            try:
-                write(Path(tmp))
-            except Exception as e:
-                raise write_error(e, path) from None
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)
-        if replace:
-            for tmp, path in temps:
-                os.replace(tmp, path)
-        else:
-            placed: list[Path] = []
-            try:
-                for tmp, path in temps:
-                    os.link(tmp, path)  # atomic, and refused where the name exists
-                    placed.append(path)
-            except FileExistsError as e:
-                for path in placed:
-                    path.unlink(missing_ok=True)
-                raise FileExistsError(
-                    errno.EEXIST, "written meanwhile by another process; add --force", e.filename
-                ) from None
-            for tmp, _ in temps:
-                Path(tmp).unlink(missing_ok=True)
-    except BaseException:
-        for tmp, _ in temps:
-            Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 @dataclass(frozen=True)
@@ -201,7 +130,7 @@ class Result:
     def save(self, out_dir: str | Path, stem: str = "run", csv: bool = False, replace: bool = True) -> list[Path]:
         """Write ``stem.nc`` (netCDF) and ``stem.json`` (metrics + parameters), and ``stem.csv`` with
         ``csv=True``, all or none. A warning comes first when a file would be over :data:`LARGE_FILE` bytes.
-        With ``replace=False`` an existing file is never replaced (:func:`_write_atomic_many`).
+        With ``replace=False`` an existing file is never replaced (:func:`wheelflat._io.write_atomic_many`).
 
         Returns the paths written.
         """
@@ -225,7 +154,7 @@ class Result:
         if csv:
             df = self.to_dataframe()
             items.append((out / f"{stem}.csv", lambda p: df.to_csv(p, float_format="%.9g")))
-        _write_atomic_many(items, replace=replace)
+        _io.write_atomic_many(items, replace=replace)
         return [path for path, _ in items]
 
     def plot(self, ax: Any = None) -> Any:

@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from . import __version__, presets
+from ._io import write_atomic, write_atomic_many, write_error
 from ._signals import interrupts_checked, interrupts_deferred
 from .checks import LONG_RUN, STEPS_PER_SECOND, check_run, duration, run_seconds
 from .cluster import (
@@ -50,7 +51,6 @@ from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
 from .metrics import METRICS
 from .params import Contact, EnvironmentFault, Flat, ParameterError, SolverSettings, Track, Wagon
 from .registry import lookup
-from .results import _write_atomic, _write_atomic_many, write_error
 from .solver import MARCH_VERSION, window_steps
 from .sweepspec import BASIC_AXES, SweepSpec, canonical_parameter
 
@@ -403,7 +403,7 @@ def run_sweep(
                 df = study_frame(ds.load())
             finally:
                 ds.close()
-            _write_atomic(csv_path, lambda p: df.to_csv(p, float_format="%.9g"))
+            write_atomic(csv_path, lambda p: df.to_csv(p, float_format="%.9g"))
             files.append(str(csv_path))
         return SweepReport(len(cases), 0, reused, time.perf_counter() - t0, files)
     with interrupts_checked() as check, heap_frozen(), quiet_distributed():
@@ -613,14 +613,14 @@ def write_dataset(ds: Any, out: Path, csv: bool = False) -> None:
     it too (``.nc``: both or neither)."""
     csv_item = (out.with_suffix(".csv"), lambda p: study_frame(ds).to_csv(p, float_format="%.9g"))
     if out.suffix == ".nc":
-        _write_atomic_many([(out, lambda p: ds.to_netcdf(p))] + [csv_item] * csv)
+        write_atomic_many([(out, lambda p: ds.to_netcdf(p))] + [csv_item] * csv)
         return
     tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
     shutil.rmtree(tmp, ignore_errors=True)
     try:
         ds.to_zarr(tmp, mode="w", zarr_format=2, consolidated=True)
         if csv:
-            _write_atomic_many([csv_item])
+            write_atomic_many([csv_item])
     except BaseException as e:
         shutil.rmtree(tmp, ignore_errors=True)  # nothing half-written is left behind
         if isinstance(e, Exception):

@@ -364,9 +364,9 @@ def _inject_enospc(monkeypatch, folder):
         raise AssertionError("not reached")
 
     monkeypatch.setattr(xarray.Dataset, "to_netcdf", nc_full)
-    import wheelflat.results
+    import wheelflat._io
 
-    monkeypatch.setattr(wheelflat.results.shutil, "disk_usage", lambda p: type("U", (), {"free": 0})())
+    monkeypatch.setattr(wheelflat._io.shutil, "disk_usage", lambda p: type("U", (), {"free": 0})())
 
 
 def test_a_full_disk_is_said_plainly_and_leaves_nothing(small_disk, monkeypatch, capsys):

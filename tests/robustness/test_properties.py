@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 
 import wheelflat
 from wheelflat import Flat, presets
+from wheelflat._io import write_atomic
 from wheelflat.checks import chord_depth
-from wheelflat.results import _write_atomic
 
 wagons = st.sampled_from(["esx-loaded", "esx-empty"])
 speeds = st.floats(min_value=15.0, max_value=140.0)  # km/h
@@ -73,7 +73,7 @@ def test_interrupted_write_leaves_old_file_or_none(tmp_path, exists, error):
         raise error("interrupted")
 
     with pytest.raises(error):
-        _write_atomic(target, write)
+        write_atomic(target, write)
     assert (target.read_text() == "old complete result\n") if exists else not target.exists()
     assert os.listdir(tmp_path) == (["run.csv"] if exists else [])
 
@@ -90,19 +90,20 @@ def test_killed_writer_leaves_old_files(tmp_path):
     res.save(tmp_path)
     before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
     code = (
-        "import time, wheelflat, wheelflat.results as r\n"
-        "orig = r._write_atomic_many\n"
-        "def slow(items):\n"
+        "import time, wheelflat, wheelflat._io as io\n"
+        "orig = io.write_atomic_many\n"
+        "def slow(items, **kw):\n"
         "    items = [(p, (lambda w: (lambda q: (w(q), time.sleep(30))))(w)) if p.suffix == '.json' else (p, w)\n"
         "             for p, w in items]\n"
-        "    return orig(items)\n"
-        "r._write_atomic_many = slow\n"
+        "    return orig(items, **kw)\n"
+        "io.write_atomic_many = slow\n"
         f"wheelflat.simulate(revolutions=2.0, speed=20.0).save({str(tmp_path)!r})\n"
     )
     proc = subprocess.Popen([sys.executable, "-c", code])
     t0 = time.time()
     while time.time() - t0 < 60 and not any(p.name.startswith(".run.json.") for p in tmp_path.iterdir()):
         time.sleep(0.05)  # the new JSON is being written under its temporary name
+    assert any(p.name.startswith(".run.json.") for p in tmp_path.iterdir()), "the writer never got to the JSON"
     time.sleep(0.3)
     proc.send_signal(signal.SIGKILL)
     proc.wait()

@@ -1,0 +1,39 @@
+"""The documentation's code runs: the README's Python block and every docstring example (issue 13, item 8)."""
+
+from __future__ import annotations
+
+import doctest
+import importlib
+import pkgutil
+import re
+from pathlib import Path
+
+import wheelflat
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_the_readme_python_block_runs(tmp_path, monkeypatch):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
+    assert len(blocks) == 1
+    monkeypatch.chdir(tmp_path)
+    names: dict = {}
+    exec(compile(blocks[0], "README.md", "exec"), names)
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["run.csv", "run.json", "run.nc"]
+    # what the block says it gives: a peak [N] above the static load, at each of the 12 speeds
+    assert names["res"].metrics["contact_force_max_N"] > names["res"].wagon.static_load
+    assert len(names["peaks"]) == 12 and min(names["peaks"]) > names["res"].wagon.static_load
+
+
+def test_docstring_examples_run():
+    attempted = 0
+    for info in pkgutil.walk_packages(wheelflat.__path__, "wheelflat."):
+        if info.name.endswith("__main__"):
+            continue
+        result = doctest.testmod(importlib.import_module(info.name), optionflags=doctest.ELLIPSIS)
+        assert result.failed == 0, info.name
+        attempted += result.attempted
+    assert attempted > 0  # the examples were found, not skipped

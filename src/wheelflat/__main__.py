@@ -41,8 +41,8 @@ def program_environment() -> None:
     :func:`wheelflat.kernel.fit_kernel`). The reason is the sweep's workers, which the program forks on
     Linux: they inherit numpy's BLAS as it is, not Dask's environment, and an OpenBLAS that started
     with more than one thread starts its threads again in each forked worker at the first thread
-    setting, threads that busy-wait a while before they sleep. That cost each worker 0.05-0.07 s of
-    CPU and made its first kernel fit take 0.14-0.17 s instead of 0.08-0.09 s (2-core machine).
+    setting, threads that busy-wait a while before they sleep: CPU taken from every worker, and a
+    slow first kernel fit in each (the measurements are in the commit that made this change).
     """
     for name, value in SINGLE_THREADED_BLAS.items():
         os.environ.setdefault(name, value)

@@ -116,8 +116,8 @@ def local_cluster(workers: int | None = None, start_method: str = "spawn") -> An
 def _quick_worker_start(interval: float = 0.002) -> Iterator[None]:
     """While a LocalCluster starts, its nannies look for their new worker's "started" message every
     ``interval`` [s] instead of distributed's 0.05 s (``WorkerProcess._init_msg_interval``): a forked
-    worker is up in 20-40 ms, and the 50 ms poll made a 2-worker cluster start take 0.11 s instead of
-    0.07 s (medians of 8). Workers that a nanny restarts later keep distributed's default."""
+    worker is up in a fraction of that, so the poll, not the worker, set the cluster's start time.
+    Workers that a nanny restarts later keep distributed's default."""
     from distributed.nanny import WorkerProcess
 
     old = getattr(WorkerProcess, "_init_msg_interval", None)
@@ -183,10 +183,9 @@ def heap_frozen() -> Iterator[None]:
     processes that fork without exec.
 
     The workers that a LocalCluster forks inherit the frozen objects, so their collections never walk
-    (nor copy, page by page) the modules and data of this process. Without it, the first 1,000-case
-    sweep of a process had a full collection of 0.14-0.23 s here and one of 0.14-0.16 s in each
-    worker, all in the first half second; with it, none over 5 ms (2-core machine). Where something
-    else has frozen objects already, the freeze is left to it.
+    (nor copy, page by page) the modules and data of this process: without it, the first large sweep of a
+    process had a full collection of a sizeable fraction of a second here and in each worker at its start.
+    Where something else has frozen objects already, the freeze is left to it.
     """
     if gc.get_freeze_count():
         yield

@@ -139,8 +139,8 @@ def ramp_samples(
     centre (``centres`` equally spaced by q, the first after ``n_near``), reading three neighbouring
     values at each with the rows of ``I, phi, phi^2``. The working memory is a few states of all the
     modes (tens of kB), whatever the number of centres: fresh memory is slow to touch on a virtual
-    machine, and a version that held the states of every centre at once (tens of MB) took twice as long
-    on the first call in each new worker.
+    machine, and holding the states of every centre at once (tens of MB) slowed the first call in each
+    new worker.
 
     Returns
     -------
@@ -227,8 +227,7 @@ def frequency_error(kern: TrackKernel, truth: NDArray[np.complex128], omega: NDA
 def fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
     """The track kernel for (track, speed, dt): fitted, else direct (see the module docstring).
 
-    BLAS runs single-threaded here: the matrices are small, and threads only add overhead (2.5x slower
-    with two threads on a 2-core machine).
+    BLAS runs single-threaded here: the matrices are small, and threads only add overhead.
     """
     with blas_libraries().limit(limits=1):
         return _fit_kernel(track, speed, settings) or direct_kernel(track, speed, settings)
@@ -236,8 +235,8 @@ def fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKer
 
 @functools.cache
 def blas_libraries() -> Any:
-    """The BLAS libraries of numpy and scipy.linalg (threadpoolctl), found once per process: the search
-    of the loaded libraries took 2-9 ms, on fits of about 65 ms. A process forked later keeps them."""
+    """The BLAS libraries of numpy and scipy.linalg (threadpoolctl), found once per process (the search of
+    the loaded libraries is not cheap beside a fit). A process forked later keeps them."""
     import scipy.linalg  # noqa: F401  (its own BLAS, which expm uses)
     from threadpoolctl import ThreadpoolController
 

@@ -439,15 +439,14 @@ def _compute(
         with interrupts_deferred():  # a cluster interrupted half-started leaves processes and tracebacks
             client, cluster = open_client()
         n_workers = _workers_of(client, wait_for_workers)
-        # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps, ~15 ms)
+        # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps)
         target = max(2e5, sum(cost.values()) / (BATCHES_PER_WORKER * n_workers))
         plan = plan_batches(groups, cost, target, batch_size)
         # the kernels are submitted first, in the order the batches need them (Dask holds tasks that need
         # nothing in its queue and hands one to a worker with a free thread, so kernels and ready batches
         # interleave); the batches follow longest first, so the study ends on its smallest ones. One
         # client.map each, whose tasks Dask ranks in list order: a submit per task costs the scheduler,
-        # which shares this process, a graph update each (this process used 0.38 s of CPU during a
-        # 1,000-case sweep on 2 workers with 30 submits, 0.31 s with two maps; medians of 16 rounds)
+        # which shares this process, a graph update each
         needed = list(dict.fromkeys(g for g, _ in plan))
         tracks, speeds = [g[0] for g in needed], [g[1] for g in needed]
         kernels = dict(zip(needed, client.map(kernel_task, tracks, speeds, [s] * len(needed), pure=False), strict=True))

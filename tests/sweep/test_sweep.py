@@ -412,13 +412,16 @@ def test_ctrl_c_at_any_moment(tmp_path, start_method):
             assert err.strip().splitlines()[-1].startswith("interrupted"), err
 
 
-def _kill_and_count_survivors(tmp_path: Path, workers: int, when: str, sig: int = signal.SIGKILL) -> list:
-    """Start a sweep of ``workers`` forked workers, send ``sig`` to the program ``when`` ("start": as soon as
-    its first worker exists; "mid": once cases are stored), and return the worker processes alive 10 s later.
-    The program's pipes must close too (no worker holds them)."""
+def _kill_and_count_survivors(
+    tmp_path: Path, workers: int, when: str, sig: int = signal.SIGKILL, start_method: str = "fork"
+) -> list:
+    """Start a sweep of ``workers`` workers (forked or spawned), send ``sig`` to the program ``when`` ("start":
+    as soon as its first worker exists; "mid": once cases are stored), and return the worker processes alive
+    10 s later. The program's pipes must close too (no worker holds them)."""
     import psutil
 
-    proc = _cli("sweep", "--out", str(tmp_path / "s.nc"), "--workers", str(workers), "--batch-size", "2", *MID)
+    proc = _cli("sweep", "--out", str(tmp_path / "s.nc"), "--workers", str(workers), "--batch-size", "2",
+                "--start-method", start_method, *MID)  # fmt: skip
     parent = psutil.Process(proc.pid)
     t0 = time.time()
     children: list = []
@@ -436,11 +439,15 @@ def _kill_and_count_survivors(tmp_path: Path, workers: int, when: str, sig: int 
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("workers, when", [(8, "start"), (4, "mid")])
-def test_workers_end_within_seconds_of_a_killed_client(tmp_path, workers, when):
+@pytest.mark.parametrize(
+    "workers, when, start_method",
+    [(8, "start", "fork"), (4, "mid", "fork"), (4, "start", "spawn"), (4, "mid", "spawn")],
+)
+def test_workers_end_within_seconds_of_a_killed_client(tmp_path, workers, when, start_method):
     """Issue 12 item 1: forked workers used to outlive a killed client (inherited keep-alive pipes, the
-    last-resort exit disabled in forked workers): 1 of 3 kills at 16 workers, 2 of 2 at 32."""
-    assert _kill_and_count_survivors(tmp_path, workers, when) == []
+    last-resort exit disabled in forked workers): 1 of 3 kills at 16 workers, 2 of 2 at 32. Spawned workers
+    end by distributed's own safeguards (their nanny's keep-alive pipe is their own)."""
+    assert _kill_and_count_survivors(tmp_path, workers, when, start_method=start_method) == []
 
 
 @pytest.mark.slow

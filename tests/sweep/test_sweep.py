@@ -253,6 +253,18 @@ def test_progress_bar_on_a_terminal_only(tmp_path):
     assert "8/8" in text and "cases/s" in text and "0:00:00" in text, text  # done/total, rate, time left
 
 
+def _scheduler_address(sched_file: Path, timeout: float = 30.0) -> str:
+    """The address in a scheduler file, once the scheduler has written it whole (the file appears before its
+    content does)."""
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        try:
+            return str(json.loads(sched_file.read_text())["address"])
+        except (OSError, ValueError, KeyError):
+            time.sleep(0.1)
+    raise AssertionError(f"no scheduler address in {sched_file} after {timeout:g} s")
+
+
 @pytest.mark.slow
 def test_real_scheduler_two_workers_and_a_killed_worker(tmp_path):
     sched_file = tmp_path / "scheduler.json"
@@ -261,10 +273,7 @@ def test_real_scheduler_two_workers_and_a_killed_worker(tmp_path):
                                "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]  # fmt: skip
     try:
-        t0 = time.time()
-        while not sched_file.exists() and time.time() - t0 < 30:
-            time.sleep(0.1)
-        address = json.loads(sched_file.read_text())["address"]
+        address = _scheduler_address(sched_file)
         workers = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file",
                                      str(sched_file), "--nthreads", "1", "--no-nanny", "--no-dashboard"],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
@@ -521,10 +530,7 @@ def test_a_scheduler_lost_mid_study_is_said_in_one_line_and_keeps_the_finished_c
                                "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]  # fmt: skip
     try:
-        t0 = time.time()
-        while not sched_file.exists() and time.time() - t0 < 30:
-            time.sleep(0.1)
-        address = json.loads(sched_file.read_text())["address"]
+        address = _scheduler_address(sched_file)
         procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file",
                                        str(sched_file), "--nthreads", "1", "--no-nanny", "--no-dashboard"],
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))  # fmt: skip

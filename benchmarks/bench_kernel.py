@@ -15,9 +15,11 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import sys
 import tempfile
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 
@@ -28,16 +30,10 @@ from wheelflat.fast import solve_fast
 from wheelflat.params import Contact, Flat, SolverSettings, Track
 from wheelflat.solver import solve_reference, track_green_function
 
+sys.path.insert(0, str(Path(__file__).parent))  # run as a script or from elsewhere: its sibling
+from bench_solvers import median_time  # noqa: E402
+
 warnings.filterwarnings("ignore")
-
-
-def median_time(fn, repeat: int = 5) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def random_track(rng: np.random.Generator) -> Track:

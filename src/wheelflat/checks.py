@@ -155,9 +155,14 @@ def check_memory(compliance: float, track: Track, speed: float) -> float:
     return error
 
 
+def steps_per_second(solver: str = "fast") -> float:
+    """Time steps ``solver`` ("fast" or "reference") marches per second on one core, for estimates [1/s]."""
+    return STEPS_PER_SECOND if solver == "fast" else REFERENCE_STEPS_PER_SECOND
+
+
 def run_seconds(steps: float, solver: str = "fast") -> float:
     """Estimated time of a march of ``steps`` time steps with ``solver`` on one core [s]."""
-    return steps / (STEPS_PER_SECOND if solver == "fast" else REFERENCE_STEPS_PER_SECOND)
+    return steps / steps_per_second(solver)
 
 
 def duration(seconds: float) -> str:

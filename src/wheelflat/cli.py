@@ -91,15 +91,7 @@ def _say_if_long(
     """Before a run that would take more than ``LONG_RUN``, say how many steps and about how long (stderr);
     a run that will be refused is refused first (the solvers' own checks), so that nothing is announced."""
     from .api import running_speed
-    from .checks import (
-        LONG_RUN,
-        REFERENCE_STEPS_PER_SECOND,
-        STEPS_PER_SECOND,
-        check_run,
-        check_series_memory,
-        duration,
-        run_seconds,
-    )
+    from .checks import LONG_RUN, check_run, check_series_memory, duration, run_seconds, steps_per_second
     from .solver import window_steps
 
     V = running_speed(None, speed_kmh)
@@ -109,10 +101,9 @@ def _say_if_long(
         check_series_memory(steps, settings)
     seconds = run_seconds(steps, solver)
     if seconds > LONG_RUN:
-        rate = STEPS_PER_SECOND if solver == "fast" else REFERENCE_STEPS_PER_SECOND
         more = "; more where the track's memory takes the direct convolution" if solver == "fast" else ""
-        print(f"run: {steps:.3g} time steps: about {duration(seconds)} at {rate / 1e6:g} M steps/s{more}",
-              file=sys.stderr)  # fmt: skip
+        print(f"run: {steps:.3g} time steps: about {duration(seconds)} at {steps_per_second(solver) / 1e6:g} "
+              f"M steps/s{more}", file=sys.stderr)  # fmt: skip
 
 
 @app.command()

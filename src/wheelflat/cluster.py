@@ -155,9 +155,9 @@ def connect(workers: int | None, scheduler: str | None, start_method: str) -> tu
 
 @contextlib.contextmanager
 def quiet_distributed() -> Iterator[None]:
-    """distributed's log lines in this process are held back while the block runs (and its level handed back
-    after): a client whose scheduler is gone logs a traceback of 40 lines at each try to reconnect, where the
-    sweep says what happened in one line of its own."""
+    """distributed's log lines in this process are held back while the block runs (its handlers filter them,
+    and are handed back after): a client whose scheduler is gone logs a traceback of 40 lines at each try to
+    reconnect, where the sweep says what happened in one line of its own."""
     # the records of its child loggers ("distributed.client") pass their own levels and reach the handlers
     # that distributed puts on "distributed" as it is imported: a filter there holds them all
     import distributed  # noqa: F401

@@ -42,7 +42,8 @@ from numpy.typing import NDArray
 
 from .checks import check_memory
 from .params import SolverSettings, Track
-from .track import green_function, modal_propagator, receptance
+from .solver import track_green_function
+from .track import modal_propagator, receptance
 
 #: bump when the algorithm changes, so that old disk-cache entries are not used
 KERNEL_VERSION = 5
@@ -224,6 +225,12 @@ def frequency_error(kern: TrackKernel, truth: NDArray[np.complex128], omega: NDA
     return float(np.max(np.abs(kern.response(omega) - truth)) / np.max(np.abs(truth)))
 
 
+def checked_frequency_error(kern: TrackKernel, track: Track) -> float:
+    """:func:`frequency_error` of ``kern`` on its check grid, against the receptance of ``track`` [-]."""
+    omega = check_grid(kern.dt)
+    return frequency_error(kern, discrete_receptance(track, kern.speed, kern.dt, omega), omega)
+
+
 def fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel:
     """The track kernel for (track, speed, dt): fitted, else direct (see the module docstring).
 
@@ -243,10 +250,15 @@ def blas_libraries() -> Any:
     return ThreadpoolController().select(user_api="blas")
 
 
+def _near_steps(dt: float) -> int:
+    """N0, the number of exact near weights at the time step dt [s]."""
+    return max(NEAR_STEPS, int(round(NEAR_SPAN / dt)))
+
+
 def _fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKernel | None:
     """The fitted kernel with the fewest terms that passes the checks (module docstring), or None."""
     dt, n_nodes, k_max = settings.dt, settings.wavenumbers, settings.max_wavenumber
-    n0 = max(NEAR_STEPS, int(round(NEAR_SPAN / dt)))
+    n0 = _near_steps(dt)
     q = max(1, int(round(SAMPLE_INTERVAL / dt)))
     n_fit = max(int(round(FIT_SPAN / dt)), n0 + 40 * q)
     centres = np.arange(n0, n_fit, q)
@@ -287,13 +299,11 @@ def direct_kernel(track: Track, speed: float, settings: SolverSettings) -> Track
     This is the reference solver's convolution; where it misses the static compliance by more than
     :data:`wheelflat.checks.MEMORY_TOLERANCE`, a warning says that ``solver.memory`` is short for this track.
     """
-    G = green_function(track, speed, settings.dt, settings.memory, settings.wavenumbers, settings.max_wavenumber)
-    omega = check_grid(settings.dt)
+    G = track_green_function(track, speed, settings)
     kern = TrackKernel(speed=float(speed), dt=float(settings.dt), near=G.weights,
                        poles=np.zeros(0, dtype=np.complex128), residues=np.zeros(0, dtype=np.complex128),
                        fit_error=0.0, static_error=check_memory(G.static_compliance, track, speed))  # fmt: skip
-    truth = discrete_receptance(track, speed, kern.dt, omega)
-    return replace(kern, frequency_error=frequency_error(kern, truth, omega))
+    return replace(kern, frequency_error=checked_frequency_error(kern, track))
 
 
 def cache_dir() -> Path:
@@ -335,7 +345,7 @@ def _load_checked(path: Path, key: str, track: Track, speed: float, settings: So
     transfer function passes the fit's frequency check (independent methods: an entry rewritten whole, digest
     included, changes no answer by more than the fit's own tolerance). A cache may make a run faster, never
     different: any failure raises ValueError, and the caller fits afresh."""
-    n0 = max(NEAR_STEPS, int(round(NEAR_SPAN / settings.dt)))
+    n0 = _near_steps(settings.dt)
     with np.load(path, allow_pickle=False) as f:
         names = ("key", "near", "poles", "residues", "fit_error", "static_error", "frequency_error", "digest")
         stored = {name: f[name] for name in names}
@@ -359,8 +369,7 @@ def _load_checked(path: Path, key: str, track: Track, speed: float, settings: So
     alpha0 = float(receptance(track, speed, 0.0).real)
     if not abs(kern.static_compliance / alpha0 - 1.0) < STATIC_TOLERANCE:
         raise ValueError("its compliance is not the track's static receptance")
-    omega = check_grid(kern.dt)
-    error = frequency_error(kern, discrete_receptance(track, speed, kern.dt, omega), omega)
+    error = checked_frequency_error(kern, track)
     if not error < FREQUENCY_TOLERANCE:
         raise ValueError(f"its transfer function is {error:.2g} off the track's receptance")
     return replace(kern, frequency_error=error)

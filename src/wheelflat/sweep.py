@@ -36,7 +36,7 @@ import numpy as np
 from . import __version__, presets
 from ._io import write_atomic, write_atomic_many, write_error
 from ._signals import interrupts_checked, interrupts_deferred
-from .checks import LONG_RUN, STEPS_PER_SECOND, check_run, duration, run_seconds
+from .checks import LONG_RUN, check_run, duration, run_seconds, steps_per_second
 from .cluster import (
     checked_start_method,
     checked_workers,
@@ -375,7 +375,7 @@ def run_sweep(
     if seconds > LONG_RUN and not quiet:
         on = f"{n_workers} worker{'s' * (n_workers != 1)}" if n_workers else "one worker (divide by their number)"
         print(f"sweep: {len(cases):,} cases, {steps:.3g} time steps: about {duration(seconds)} on {on}, "
-              f"at {STEPS_PER_SECOND / 1e6:g} M steps/s each", file=sys.stderr)  # fmt: skip
+              f"at {steps_per_second() / 1e6:g} M steps/s each", file=sys.stderr)  # fmt: skip
     store = CaseStore(out)
     done = store.load()
     if store.bad:

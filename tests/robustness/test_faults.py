@@ -321,8 +321,6 @@ def test_no_kernel_cache_content_changes_an_answer(data, tmp_path_factory):
         assert got.frequency_error < K.FREQUENCY_TOLERANCE
     finally:
         mp.undo()
-        from wheelflat import kernel as K
-
         K._cached_kernel.cache_clear()
 
 

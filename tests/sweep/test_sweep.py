@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -265,24 +267,36 @@ def _scheduler_address(sched_file: Path, timeout: float = 30.0) -> str:
     raise AssertionError(f"no scheduler address in {sched_file} after {timeout:g} s")
 
 
-@pytest.mark.slow
-def test_real_scheduler_two_workers_and_a_killed_worker(tmp_path):
+@contextlib.contextmanager
+def _remote_cluster(tmp_path: Path, n_workers: int) -> Iterator[tuple[str, subprocess.Popen, list]]:
+    """A real dask-scheduler with ``n_workers`` dask-workers (one thread, no nanny), each its own process, up
+    and connected: (address, scheduler process, worker processes). All are killed at the end."""
     sched_file = tmp_path / "scheduler.json"
     env = os.environ | {"PYTHONWARNINGS": "ignore"}
-    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
-                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]  # fmt: skip
+    scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                  "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)  # fmt: skip
+    workers: list[subprocess.Popen] = []
     try:
         address = _scheduler_address(sched_file)
         workers = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file",
                                      str(sched_file), "--nthreads", "1", "--no-nanny", "--no-dashboard"],
                                     stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-                   for _ in range(2)]  # fmt: skip
-        procs += workers
+                   for _ in range(n_workers)]  # fmt: skip
         from distributed import Client
 
         with Client(address) as c:
-            c.wait_for_workers(2, timeout=60)
+            c.wait_for_workers(n_workers, timeout=60)
+        yield address, scheduler, workers
+    finally:
+        for p in [scheduler, *workers]:
+            p.kill()
+            p.wait()
+
+
+@pytest.mark.slow
+def test_real_scheduler_two_workers_and_a_killed_worker(tmp_path):
+    with _remote_cluster(tmp_path, 2) as (address, _, workers):
         out = tmp_path / "remote.nc"
         proc = _cli("sweep", "--out", str(out), "--scheduler", address, "--batch-size", "2", *MID)
         _wait_for_lines(CaseStore(out).path, 10, proc)
@@ -296,10 +310,6 @@ def test_real_scheduler_two_workers_and_a_killed_worker(tmp_path):
         xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
         a.close()
         b.close()
-    finally:
-        for p in procs:
-            p.kill()
-            p.wait()
 
 
 def test_plot_study(tmp_path, capsys):
@@ -524,25 +534,12 @@ def test_a_scheduler_without_workers_and_one_that_cannot_be_reached(tmp_path, ca
 
 @pytest.mark.slow
 def test_a_scheduler_lost_mid_study_is_said_in_one_line_and_keeps_the_finished_cases(tmp_path):
-    sched_file = tmp_path / "scheduler.json"
-    env = os.environ | {"PYTHONWARNINGS": "ignore"}
-    procs = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
-                               "--port", "0", "--no-dashboard", "--scheduler-file", str(sched_file)],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)]  # fmt: skip
-    try:
-        address = _scheduler_address(sched_file)
-        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--scheduler-file",
-                                       str(sched_file), "--nthreads", "1", "--no-nanny", "--no-dashboard"],
-                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env))  # fmt: skip
-        from distributed import Client
-
-        with Client(address) as c:
-            c.wait_for_workers(1, timeout=60)
+    with _remote_cluster(tmp_path, 1) as (address, scheduler, _):
         out = tmp_path / "remote.nc"
         proc = _cli("sweep", "--out", str(out), "--scheduler", address, "--batch-size", "1", *MID)
         store = CaseStore(out)
         _wait_for_lines(store.path, 3, proc)
-        procs[0].kill()  # the scheduler dies mid-study
+        scheduler.kill()  # the scheduler dies mid-study
         _, err = proc.communicate(timeout=120)
         assert proc.returncode == 2, err
         lines = err.strip().splitlines()
@@ -551,7 +548,3 @@ def test_a_scheduler_lost_mid_study_is_said_in_one_line_and_keeps_the_finished_c
         kept = len(store.load())
         assert kept >= 3 and f"{kept} finished cases" in lines[0]
         assert not out.exists()  # no study file from a part of the cases
-    finally:
-        for p in procs:
-            p.kill()
-            p.wait()

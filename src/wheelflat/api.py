@@ -2,60 +2,16 @@
 
 from __future__ import annotations
 
-from . import presets
-from .contact import linear_stiffness
+from . import solver as _reference
 from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
 from .results import Result
-from .solver import solve_reference
+from .scenario import Scenario, _expect, running_speed
+from .system import compile_system
 from .track import GreenFunction
 
+__all__ = ["SOLVERS", "running_speed", "simulate", "simulate_scenario"]
+
 SOLVERS = ("fast", "reference")
-#: a plain number above this is refused as a speed in m/s: 60 m/s is 216 km/h, faster than freight wagons
-#: run, while 60-150 is where speeds in km/h lie; a speed with its unit is taken as it says [m/s]
-UNTAGGED_SPEED_LIMIT = 60.0
-_SPEED_UNITS = {"m/s": 1.0, "km/h": 1 / 3.6}
-
-
-def _expect(name: str, value: object, types: tuple[type, ...], what: str) -> None:
-    """Refuse an argument of the wrong type in one line naming it (not an AttributeError from deep inside)."""
-    if not isinstance(value, types) or (bool not in types and isinstance(value, bool)):
-        raise ParameterError(f"{name} = {value!r} ({type(value).__name__}) is not {what}")
-
-
-def running_speed(speed: float | str | None = None, speed_kmh: float | None = None) -> float:
-    """The running speed [m/s] from ``speed`` (m/s, or a string with its unit: ``"100 km/h"``, ``"27.8 m/s"``)
-    or ``speed_kmh`` [km/h]; default 120 km/h.
-
-    A plain number above :data:`UNTAGGED_SPEED_LIMIT` (60 m/s = 216 km/h) is refused: such a number is
-    far more likely a speed in km/h than a freight wagon at over 216 km/h. Say the unit to mean m/s.
-    """
-    if speed_kmh is not None:
-        if speed is not None:
-            raise ParameterError(f"speed = {speed!r} and speed_kmh = {speed_kmh!r}: give one of them")
-        if isinstance(speed_kmh, bool) or not isinstance(speed_kmh, int | float):
-            raise ParameterError(f"speed_kmh = {speed_kmh!r} is not a number (expected km/h)")
-        return float(speed_kmh) / 3.6
-    if speed is None:
-        return 120.0 / 3.6
-    if isinstance(speed, str):
-        number, _, unit = speed.strip().partition(" ")
-        factor = _SPEED_UNITS.get(unit.strip().replace(" ", ""))
-        try:
-            value = float(number)
-        except ValueError:
-            value = None
-        if factor is None or value is None:
-            raise ParameterError(f"speed = {speed!r}: give a number [m/s] or a string like '100 km/h' or '27.8 m/s'")
-        return value * factor
-    if isinstance(speed, bool) or not isinstance(speed, int | float):
-        raise ParameterError(f"speed = {speed!r} is not a number (expected m/s)")
-    if speed > UNTAGGED_SPEED_LIMIT:
-        raise ParameterError(
-            f"speed = {speed:g} m/s is {speed * 3.6:g} km/h; did you give km/h? The API takes m/s, and a plain "
-            f"number above {UNTAGGED_SPEED_LIMIT:g} m/s ({UNTAGGED_SPEED_LIMIT * 3.6:g} km/h) is refused: pass "
-            f"speed_kmh={speed:g} for {speed:g} km/h, or speed='{speed:g} m/s' if you mean m/s"
-        )
-    return float(speed)
 
 
 def simulate(
@@ -104,42 +60,38 @@ def simulate(
     """
     if solver not in SOLVERS:
         raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
-    V = running_speed(speed, speed_kmh)
-    _expect("wagon", wagon, (str, Wagon), "a preset name or a Wagon")
-    _expect("track", track, (str, Track), "a preset name or a Track")
-    _expect("contact", contact, (str, Contact), "'linear', 'hertz' or a Contact")
-    _expect("flat", flat, (Flat, type(None)), "a Flat")
+    scenario = Scenario.build(wagon=wagon, track=track, contact=contact, flat=flat, speed=speed, speed_kmh=speed_kmh)
     _expect("settings", settings, (SolverSettings, type(None)), "a SolverSettings")
-    _expect("metrics_only", metrics_only, (bool,), "True or False")
-    w = presets.wagon(wagon) if isinstance(wagon, str) else wagon
-    tr = presets.track(track) if isinstance(track, str) else track
-    c = Contact(law=contact) if isinstance(contact, str) else contact  # type: ignore[arg-type]
-    f = Flat() if flat is None else flat
     s = SolverSettings() if settings is None else settings
     if dt is not None:
         s = s.replace(dt=dt)
     if revolutions is not None:
         s = s.replace(revolutions=revolutions)
+    return simulate_scenario(scenario, s, solver=solver, metrics_only=metrics_only, green=green)
+
+
+def simulate_scenario(
+    scenario: Scenario,
+    settings: SolverSettings,
+    *,
+    solver: str = "fast",
+    metrics_only: bool = False,
+    green: GreenFunction | None = None,
+) -> Result:
+    """Simulate a built :class:`wheelflat.scenario.Scenario` with these settings (see :func:`simulate`)."""
+    _expect("metrics_only", metrics_only, (bool,), "True or False")
+    if solver not in SOLVERS:
+        raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
+    system = compile_system(scenario, settings)
     if solver == "fast":
-        from .fast import solve_fast
+        from .fast import solve_system
 
         if green is not None:
             raise ParameterError("green= is for solver='reference'; the fast solver caches its own track kernel")
-        series = solve_fast(wagon=w, track=tr, contact=c, flat=f, speed=V, settings=s, keep_series=not metrics_only)
+        series = solve_system(system, keep_series=not metrics_only)
     else:
         if metrics_only:
             raise ParameterError("metrics_only=True needs solver='fast'")
-        series = solve_reference(wagon=w, track=tr, contact=c, flat=f, speed=V, settings=s, green=green)
+        series = _reference.solve_system(system, green=green)
     metrics = series.pop("metrics")
-    return Result(
-        wagon=w,
-        track=tr,
-        contact=c,
-        flat=f,
-        speed=V,
-        settings=s,
-        contact_stiffness=linear_stiffness(w.static_load, c),
-        series=series,
-        solver=solver,
-        accumulated=metrics,
-    )
+    return Result.of(system, series, solver=solver, accumulated=metrics)

@@ -10,7 +10,6 @@ import math
 import os
 import warnings
 
-from .contact import linear_stiffness, static_deflection
 from .flat import passage_time
 from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
 from .track import critical_speed, receptance
@@ -70,12 +69,23 @@ def check_series_memory(n_steps: int, settings: SolverSettings) -> None:
 def check_run(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: float, settings: SolverSettings) -> None:
     """Refuse a run whose numbers the method cannot be trusted for; raise :class:`ParameterError`.
 
+    :func:`check_case` (what a :class:`wheelflat.scenario.Scenario` checks on construction), then
+    :func:`check_settings`.
+    """
+    from .scenario import Scenario
+    from .system import compile_system
+
+    compile_system(Scenario(wagon, track, contact, flat, speed), settings)
+
+
+def check_case(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: float) -> None:
+    """Refuse a combination of parameters that the model cannot be trusted for; raise :class:`ParameterError`.
+
     * speed: plausible, and below ``CRITICAL_SPEED_LIMIT`` of the track's critical speed (warning above
       ``CRITICAL_SPEED_WARNING``);
     * flat: no deeper than a chord of its length allows on this wheel, and shorter than the wheel's
       diameter;
-    * time step: at least ``STEPS_PER_CONTACT_PERIOD`` steps per contact period (Hertz: with its tangent
-      stiffness 1.5 kH at the static load) and ``STEPS_PER_FLAT_PASSAGE`` steps per passage of the flat.
+    * friction: mu_s < mu_c is warned about unless the preset documents it (docs/paper.md, note 6).
     """
     if isinstance(speed, bool) or not (math.isfinite(speed) and 0.1 < speed <= 120.0):
         hint = f"; did you give km/h? {speed:g} km/h = {speed / 3.6:.3g} m/s" if 120 < speed <= 432 else ""
@@ -106,10 +116,25 @@ def check_run(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: f
             f"flat.depth = {flat.depth * 1e3:g} mm is deeper than a flat {flat.length * 1e3:g} mm long can be on a "
             f"wheel of radius {R * 1e3:g} mm (chord depth {chord * 1e3:.3g} mm); lengthen it or make it shallower"
         )
-    Qo = wagon.static_load
-    kH = linear_stiffness(Qo, contact)
-    if contact.law == "hertz":
-        kH = 1.5 * Qo / static_deflection(Qo, contact.hertz_constant)
+    from .presets import documented_friction
+
+    if wagon.friction_static < wagon.friction_kinetic and not documented_friction(wagon):
+        warnings.warn(
+            f"wagon.friction_static = {wagon.friction_static:g} is below wagon.friction_kinetic = "
+            f"{wagon.friction_kinetic:g}; stick holds while the demand is at most the larger one "
+            "(docs/paper.md, note 6)",
+            stacklevel=3,
+        )
+
+
+def check_settings(wagon: Wagon, flat: Flat, speed: float, settings: SolverSettings, kH: float) -> None:
+    """Refuse solver settings too coarse for the case; raise :class:`ParameterError`.
+
+    * time step: at least ``STEPS_PER_CONTACT_PERIOD`` steps per contact period (with the contact's tangent
+      stiffness ``kH`` [N/m] at the static load: the linear law's kH, 1.5 Qo / delta_o for Hertz's) and
+      ``STEPS_PER_FLAT_PASSAGE`` steps per passage of the flat;
+    * window: one that holds no complete passage of the flat is warned about.
+    """
     period = 2 * math.pi * math.sqrt(wagon.wheel_mass / kH)
     dt_max = period / STEPS_PER_CONTACT_PERIOD
     if flat.depth > 0:
@@ -121,21 +146,12 @@ def check_run(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: f
             f"({STEPS_PER_FLAT_PASSAGE} steps per {passage_time(speed, flat) * 1e3:.2f} ms)"
         )
     from .metrics import Passages
-    from .presets import documented_friction
 
-    passages = Passages.of(R, flat.length, settings.revolutions)
+    passages = Passages.of(wagon.wheel_radius, flat.length, settings.revolutions)
     if flat.depth > 0 and passages.complete == 0:
         warnings.warn(
             f"solver.revolutions = {settings.revolutions:g} rev holds no complete passage of the flat (the first ends "
             f"at {passages.xi_plus:.3f} rev): the run's peak is not an impact's (metric flat_passages = 0)",
-            stacklevel=3,
-        )
-
-    if wagon.friction_static < wagon.friction_kinetic and not documented_friction(wagon):
-        warnings.warn(
-            f"wagon.friction_static = {wagon.friction_static:g} is below wagon.friction_kinetic = "
-            f"{wagon.friction_kinetic:g}; stick holds while the demand is at most the larger one "
-            "(docs/paper.md, note 6)",
             stacklevel=3,
         )
 

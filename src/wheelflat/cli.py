@@ -12,13 +12,16 @@ import sys
 import traceback
 import warnings
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from . import __version__, presets
 from ._signals import INTERRUPTED
-from .params import Contact, EnvironmentFault, Flat, NumericalError, ParameterError, SolverSettings, Track, Wagon
+from .params import Contact, EnvironmentFault, Flat, NumericalError, ParameterError, SolverSettings
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .scenario import Scenario
 
 # rich_markup_mode=None: click's own help layout, which keeps the units in square brackets ("[km/h]") that
 # rich would read as markup, and shows flags as flags
@@ -84,19 +87,13 @@ SET_HELP = (
 )
 
 
-def _say_if_long(
-    wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed_kmh: float, settings: SolverSettings,
-    solver: str, metrics_only: bool,
-) -> None:  # fmt: skip
+def _say_if_long(case: Scenario, settings: SolverSettings, solver: str, metrics_only: bool) -> None:
     """Before a run that would take more than ``LONG_RUN``, say how many steps and about how long (stderr);
     a run that will be refused is refused first (the solvers' own checks), so that nothing is announced."""
-    from .api import running_speed
-    from .checks import LONG_RUN, check_run, check_series_memory, duration, run_seconds, steps_per_second
-    from .solver import window_steps
+    from .checks import LONG_RUN, check_series_memory, duration, run_seconds, steps_per_second
+    from .system import compile_system
 
-    V = running_speed(None, speed_kmh)
-    check_run(wagon, track, contact, flat, V, settings)
-    steps = window_steps(wagon, V, settings)
+    steps = compile_system(case, settings).steps  # checks the settings against the case
     if not metrics_only:
         check_series_memory(steps, settings)
     seconds = run_seconds(steps, solver)
@@ -142,8 +139,9 @@ def run(
     force: Annotated[bool, typer.Option("--force", help="Replace existing run files in --out.")] = False,
 ) -> None:
     """Simulate one run and print its metrics."""
-    from .api import simulate
+    from .api import simulate_scenario
     from .paramfile import load_parameters
+    from .scenario import Scenario, running_speed
 
     if (plot or csv) and out is None:
         raise UserError(f"{'--plot' if plot else '--csv'} needs --out DIR to write into")
@@ -168,16 +166,12 @@ def run(
     for group, preset in (("wagon", wagon), ("track", track)):
         if preset is not None:  # the command line wins over the file
             params.presets[group] = preset
-    case: dict[str, Any] = {
-        "wagon": params.wagon(),
-        "track": params.track(),
-        "flat": Flat(depth=flat_depth * 1e-3, length=flat_length * 1e-3),
-        "contact": params.contact(law),
-        "settings": params.settings(revolutions=revolutions, dt=dt),
-    }
-    if solver in ("fast", "reference"):  # simulate() refuses another in its own words
-        _say_if_long(**case, speed_kmh=speed, solver=solver, metrics_only=metrics_only)
-    res = simulate(**case, speed_kmh=speed, solver=solver, metrics_only=metrics_only)
+    flat = Flat(depth=flat_depth * 1e-3, length=flat_length * 1e-3)
+    case = Scenario(params.wagon(), params.track(), params.contact(law), flat, running_speed(None, speed))
+    settings = params.settings(revolutions=revolutions, dt=dt)
+    if solver in ("fast", "reference"):  # simulate_scenario() refuses another in its own words
+        _say_if_long(case, settings, solver=solver, metrics_only=metrics_only)
+    res = simulate_scenario(case, settings, solver=solver, metrics_only=metrics_only)
     files: list[str] = []
     if out is not None:
         files = [str(p) for p in res.save(out, csv=csv, replace=force)]  # checked again as they are written

@@ -41,6 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .checks import check_memory
+from .memory import TrackMemory
 from .params import SolverSettings, Track
 from .solver import track_green_function
 from .track import modal_propagator, receptance
@@ -100,6 +101,11 @@ class TrackKernel:
     def direct(self) -> bool:
         """True for the direct convolution (no recursive tail)."""
         return self.poles.size == 0
+
+    @functools.cached_property
+    def memory(self) -> TrackMemory:
+        """This kernel as the track memory of one wheel (made once)."""
+        return TrackMemory.single(self.near, self.poles, self.residues)
 
     def weights(self, n: int) -> NDArray[np.float64]:
         """The convolution weights c_0 .. c_{n-1} this kernel stands for [m/N]."""

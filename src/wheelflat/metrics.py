@@ -28,59 +28,76 @@ from typing import Any
 WINDOW_TOLERANCE = 0.02
 
 
+#: the unit of a metric as its JSON key ends (``_N``, ``_m_s2``); counts and flags (``-``) end in none
+KEY_SUFFIX = {"N": "_N", "N/m": "_N_m", "s": "_s", "m/s^2": "_m_s2", "km/h": "_km_h", "-": ""}
+#: the same unit in UDUNITS form, for the studies' ``units`` attributes
+CF_UNIT = {"N": "N", "N/m": "N m-1", "s": "s", "m/s^2": "m s-2", "km/h": "km h-1", "-": "1"}
+
+
 @dataclass(frozen=True)
 class Metric:
-    """A summary number of a run.
+    """A summary number of a run: one name, with its unit, from which every other name of it is derived.
 
     Attributes
     ----------
-    key : the ``run --json`` / ``Result.metrics`` key, unit in the name
-    variable : the study variable, unit in its attributes; None where the metric is not a study variable
+    key : the ``run --json`` / ``Result.metrics`` key, unit in the name (:data:`KEY_SUFFIX`)
     unit : unit as printed (``-`` for counts and flags)
-    cf_unit : UDUNITS unit of the study variable
     meaning : long name
     kind : ``float``, ``int`` or ``bool``
+    study : whether it is a variable of a study (the speed is an axis there instead)
     """
 
     key: str
-    variable: str | None
     unit: str
-    cf_unit: str
     meaning: str
     kind: str = "float"
+    study: bool = True
+
+    def __post_init__(self) -> None:
+        suffix = KEY_SUFFIX[self.unit]
+        if not self.key.endswith(suffix):  # pragma: no cover - a table error, caught on import
+            raise ValueError(f"metric {self.key!r} [{self.unit}] does not end in {suffix!r}")
+
+    @property
+    def variable(self) -> str | None:
+        """The study variable: the key without its unit (the unit is in the attributes); None for the speed."""
+        suffix = KEY_SUFFIX[self.unit]
+        return (self.key[: -len(suffix)] if suffix else self.key) if self.study else None
+
+    @property
+    def cf_unit(self) -> str:
+        """The unit in UDUNITS form."""
+        return CF_UNIT[self.unit]
 
 
 _TABLE = [
-    ("contact_force_max_N", "contact_force_max", "N", "N", "largest contact force over the window"),
-    ("contact_force_min_N", "contact_force_min", "N", "N", "smallest contact force over the window"),
-    ("dynamic_force_max_N", "dynamic_force_max", "N", "N", "largest dynamic contact force Q - Qo"),
-    ("static_load_N", "static_load", "N", "N", "static wheel load Qo"),
-    ("contact_stiffness_N_m", "contact_stiffness", "N/m", "N m-1", "linearised contact stiffness kH, Eq. (9)"),
-    ("contact_loss_time_s", "contact_loss_time", "s", "s", "total time without contact over the window (Q = 0)"),
-    ("contact_loss_longest_s", "contact_loss_longest", "s", "s", "longest single loss of contact"),
-    ("contact_loss_count", "contact_loss_count", "-", "1", "number of separate losses of contact", "int"),
-    ("carbody_acceleration_max_m_s2", "carbody_acceleration_max", "m/s^2", "m s-2",
-     "largest |carbody acceleration| over the window"),
-    ("suspension_slipped", "suspension_slipped", "-", "1", "whether the suspension slipped at any time", "bool"),
-    ("stick_to_slip_transitions", "stick_to_slip_transitions", "-", "1", "number of stick -> slip transitions",
-     "int"),
-    ("flat_passages", "flat_passages", "-", "1", "complete passages of the flat over the rail in the window", "int"),
-    ("contact_force_max_first_impact_N", "contact_force_max_first_impact", "N", "N",
-     "largest contact force of the first impact"),
-    ("contact_force_max_last_impact_N", "contact_force_max_last_impact", "N", "N",
-     "largest contact force of the last impact"),
-    ("carbody_acceleration_max_first_impact_m_s2", "carbody_acceleration_max_first_impact", "m/s^2", "m s-2",
-     "largest |carbody acceleration| of the first impact"),
-    ("carbody_acceleration_max_last_impact_m_s2", "carbody_acceleration_max_last_impact", "m/s^2", "m s-2",
-     "largest |carbody acceleration| of the last impact"),
-    ("window_dependent", "window_dependent", "-", "1",
-     f"the last impact's peak force or acceleration differs from the first's by more than {WINDOW_TOLERANCE:.0%}",
-     "bool"),
-    ("speed_km_h", None, "km/h", "km h-1", "running speed"),
-]  # fmt: skip
+    Metric("contact_force_max_N", "N", "largest contact force over the window"),
+    Metric("contact_force_min_N", "N", "smallest contact force over the window"),
+    Metric("dynamic_force_max_N", "N", "largest dynamic contact force Q - Qo"),
+    Metric("static_load_N", "N", "static wheel load Qo"),
+    Metric("contact_stiffness_N_m", "N/m", "linearised contact stiffness kH, Eq. (9)"),
+    Metric("contact_loss_time_s", "s", "total time without contact over the window (Q = 0)"),
+    Metric("contact_loss_longest_s", "s", "longest single loss of contact"),
+    Metric("contact_loss_count", "-", "number of separate losses of contact", "int"),
+    Metric("carbody_acceleration_max_m_s2", "m/s^2", "largest |carbody acceleration| over the window"),
+    Metric("suspension_slipped", "-", "whether the suspension slipped at any time", "bool"),
+    Metric("stick_to_slip_transitions", "-", "number of stick -> slip transitions", "int"),
+    Metric("flat_passages", "-", "complete passages of the flat over the rail in the window", "int"),
+    Metric("contact_force_max_first_impact_N", "N", "largest contact force of the first impact"),
+    Metric("contact_force_max_last_impact_N", "N", "largest contact force of the last impact"),
+    Metric("carbody_acceleration_max_first_impact_m_s2", "m/s^2", "largest |carbody acceleration| of the first impact"),
+    Metric("carbody_acceleration_max_last_impact_m_s2", "m/s^2", "largest |carbody acceleration| of the last impact"),
+    Metric(
+        "window_dependent",
+        "-",
+        f"the last impact's peak force or acceleration differs from the first's by more than {WINDOW_TOLERANCE:.0%}",
+        "bool",
+    ),  # fmt: skip
+    Metric("speed_km_h", "km/h", "running speed", study=False),
+]
 
 #: JSON key -> :class:`Metric`, in the order of ``Result.metrics``
-METRICS: dict[str, Metric] = {str(row[0]): Metric(*row) for row in _TABLE}  # type: ignore[arg-type]
+METRICS: dict[str, Metric] = {m.key: m for m in _TABLE}
 #: study variable -> :class:`Metric`
 STUDY_VARIABLES: dict[str, Metric] = {m.variable: m for m in METRICS.values() if m.variable is not None}
 
@@ -152,10 +169,10 @@ class Accumulator:
                 self.first = (self.cur_q, self.cur_a)
             self.last = (self.cur_q, self.cur_a)
 
-    def add(self, xi: float, Q: float, ac: float, stuck: bool, broke: bool, event_acc: float) -> None:
+    def add(self, xi: float, Q: float, ac: float, stuck: bool, broke: int, event_acc: float) -> None:
         """One step: revolution xi [rev], contact force Q [N], carbody acceleration ac [m/s^2] at the end of
-        the step, the suspension's state, whether it broke loose in the step, and the largest |carbody
-        acceleration| at a stick/slip event inside the step [m/s^2] (0 if none)."""
+        the step, whether every suspension element is locked, how many broke loose in the step, and the largest
+        |carbody acceleration| at a stick/slip event inside the step [m/s^2] (0 if none)."""
         acc = max(abs(ac), event_acc)
         j = self.passages.impact(xi)
         if j != self.impact:

@@ -18,6 +18,9 @@ if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
     import xarray as xr
 
+    from .scenario import Scenario
+    from .system import System
+
 #: name -> (long name, unit) of every time series in a result
 VARIABLES: dict[str, tuple[str, str]] = {
     "Q": ("wheel/rail contact force", "N"),
@@ -66,6 +69,22 @@ class Result:
     series: dict[str, np.ndarray]
     solver: str = "reference"
     accumulated: dict[str, Any] | None = None
+
+    @classmethod
+    def of(
+        cls, system: System, series: dict[str, np.ndarray], solver: str, accumulated: dict[str, Any] | None
+    ) -> Result:
+        """The result of a march of the compiled ``system`` (:mod:`wheelflat.system`)."""
+        c = system.scenario
+        return cls(c.wagon, c.track, c.contact, c.flat, c.speed, system.settings, system.contact_stiffness, series,
+                   solver, accumulated)  # fmt: skip
+
+    @property
+    def scenario(self) -> Scenario:
+        """The case that made this result."""
+        from .scenario import Scenario
+
+        return Scenario(self.wagon, self.track, self.contact, self.flat, self.speed)
 
     @property
     def metrics(self) -> dict[str, Any]:

@@ -2,17 +2,19 @@
 
 Contract
 --------
-``solve_reference(wagon=, track=, contact=, flat=, speed=, settings=)`` marches from static equilibrium
-(t = 0, all dynamic parts zero, suspension stuck) over ``settings.revolutions`` wheel revolutions with
-the fixed step ``settings.dt`` and returns a dict of arrays on ``t = 0, dt, ..., N dt`` (SI units):
+``march_reference(system, memory)`` marches a compiled :class:`wheelflat.system.System` from static
+equilibrium (t = 0, all dynamic parts zero, every suspension element stuck) over its ``steps`` with the fixed
+step ``dt`` and returns the raw series on ``t = 0, dt, ..., N dt`` (SI units; :func:`raw_series`), and
+``metrics``, a dict of the run's metrics accumulated during the march by
+:class:`wheelflat.metrics.Accumulator` (for the wheel with the flat). ``solve_reference(wagon=, track=,
+contact=, flat=, speed=, settings=)`` builds the scenario, compiles it and names the series for the quarter
+wagon: ``t, Q, dQ, zc, zw, vc, vw, rail, r, friction, elastic, ac, aw, stuck``.
 
-``t, Q, dQ, zc, zw, vc, vw, rail, r, friction, elastic, ac, aw, stuck``, and ``metrics``, a dict of the
-run's metrics accumulated during the march by :class:`wheelflat.metrics.Accumulator`.
-
-At each step the wagon is advanced by velocity Verlet (:mod:`wheelflat.vehicle`); the rail displacement
-under the wheel is the convolution of the dynamic contact force with the track's Green's function for a
-piecewise-linear force (:func:`wheelflat.track.green_function`). Its weight for the current step is
-treated implicitly, so the contact force solves Eq. (18) with Eq. (11) exactly at every step.
+At each step the vehicle is advanced by velocity Verlet (:func:`wheelflat.vehicle.step`); the rail
+displacement under each wheel is the convolution of the dynamic contact forces with the track's weights
+(:meth:`wheelflat.memory.TrackMemory.history_direct`, the Green's function of a piecewise-linear force). The
+weight for the current step is treated implicitly, so each contact force solves Eq. (18) with Eq. (11)
+exactly at every step.
 
 This solver is kept short and direct (O(N M) work for N steps and M memory weights): it is the truth
 that faster solvers are checked against.
@@ -25,23 +27,21 @@ from typing import Any
 
 import numpy as np
 
-from .checks import check_memory, check_run, check_series_memory
-from .contact import contact_force, linear_stiffness, static_deflection
-from .flat import flat_excitation
-from .metrics import Accumulator, Passages
+from .checks import check_series_memory
+from .contact import contact_force
+from .memory import TrackMemory
+from .metrics import Accumulator
 from .params import Contact, Flat, NumericalError, ParameterError, SolverSettings, Track, Wagon
+from .scenario import Scenario
+from .system import System, compile_system, direct_memory, named_series, window_steps
 from .track import GreenFunction, green_function
-from .vehicle import WagonModel, WagonState
+from .vehicle import VehicleState, _dot, step
 
 #: bump when the time march or a metric's definition changes its results (stored study cases made by another are
 #: not reused)
 MARCH_VERSION = 3
 
-
-def window_steps(wagon: Wagon, speed: float, settings: SolverSettings) -> int:
-    """Number of time steps in the window of ``settings.revolutions`` revolutions [-]."""
-    duration = settings.revolutions * 2 * math.pi * wagon.wheel_radius / speed
-    return int(math.ceil(duration / settings.dt - 1e-9))
+__all__ = ["MARCH_VERSION", "march_reference", "solve_reference", "track_green_function", "window_steps"]
 
 
 def track_green_function(track: Track, speed: float, settings: SolverSettings) -> GreenFunction:
@@ -49,6 +49,52 @@ def track_green_function(track: Track, speed: float, settings: SolverSettings) -
     return green_function(
         track, speed, settings.dt, settings.memory, n_nodes=settings.wavenumbers, k_max=settings.max_wavenumber
     )
+
+
+def march_reference(system: System, memory: TrackMemory) -> dict[str, Any]:
+    """March ``system`` with the direct convolution of ``memory``; see the module docstring for the contract."""
+    veh, con, dt, n = system.vehicle, system.contacts, system.dt, system.steps
+    nw = veh.n_wheels
+    if memory.n_wheels != nw:
+        raise ParameterError(f"track memory is for {memory.n_wheels} wheels, the vehicle has {nw}")
+    t = np.arange(n + 1) * dt
+    r = system.inputs.samples(t, nw)
+    c0 = memory.compliance.tolist()
+    Qo, kH, CH = con.static_load.tolist(), con.stiffness.tolist(), con.hertz_constant.tolist()
+    delta_o = con.static_deflection.tolist()
+    laws = ["hertz" if h else "linear" for h in con.hertz]
+    dQ = np.zeros((nw, n + 1))  # the history the convolution reads
+    s = VehicleState.at_rest(veh)
+    # z, v, a, rail, friction, stuck of each step (copies: the state's lists change in place)
+    rows = [(list(s.z), list(s.v), list(s.a), [0.0] * nw, list(s.friction), list(s.stuck))]
+    measured = int(system.inputs.wheel[system.inputs.impact_term]) if system.inputs.impact_term >= 0 else 0
+    acc = Accumulator(Qo[measured], dt, system.passages)
+    observed = veh.lists.observed
+
+    i, history = 0, [0.0] * nw
+
+    def dynamic_forces(zw: list[float]) -> list[float]:
+        """The wheels' dynamic contact forces at step i for wheel displacements zw [m] (Eq. 18)."""
+        out = [0.0] * nw
+        for w in range(nw):
+            compression = delta_o[w] + zw[w] - history[w] - r[w, i]
+            out[w] = contact_force(compression, c0[w], Qo[w], laws[w], kH[w], CH[w]) - Qo[w]
+        return out
+
+    for i in range(1, n + 1):  # noqa: B007 - dynamic_forces reads i and history
+        history = memory.history_direct(dQ, i)
+        broke = step(veh, s, dt, dynamic_forces)
+        acc.add(system.revolution(i), Qo[measured] + s.dQ[measured], _dot(observed, s.a), all(s.stuck), broke,
+                s.event_acc)  # fmt: skip
+        dQ[:, i] = s.dQ
+        rail = [history[w] + c0[w] * s.dQ[w] for w in range(nw)]
+        rows.append((s.z, s.v, s.a, rail, list(s.friction), list(s.stuck)))
+        if not math.isfinite(sum(s.z) + sum(s.dQ)):  # a nan or an inf anywhere makes the sum one
+            raise NumericalError(f"non-finite state at step {i} (t = {i * dt:.6g} s)")
+    columns = (np.array(c).T for c in zip(*rows, strict=True))
+    blocks = dict(zip(("z", "v", "a", "rail", "friction", "stuck"), columns, strict=True))
+    blocks["stuck"] = blocks["stuck"].astype(bool)
+    return {"t": t, "r": r, "dQ": dQ, "Q": con.static_load[:, None] + dQ, **blocks, "metrics": acc.result()}
 
 
 def solve_reference(
@@ -70,61 +116,22 @@ def solve_reference(
     settings : time step [s], window [rev], Green's function settings
     green : a precomputed Green's function for (track, speed, dt), else it is computed
     """
-    check_run(wagon, track, contact, flat, speed, settings)
-    dt = settings.dt
+    return run_reference(Scenario(wagon, track, contact, flat, speed), settings, green)
+
+
+def run_reference(scenario: Scenario, settings: SolverSettings, green: GreenFunction | None = None) -> dict[str, Any]:
+    """:func:`solve_reference` for a built :class:`Scenario`."""
+    return solve_system(compile_system(scenario, settings), green)
+
+
+def solve_system(system: System, green: GreenFunction | None = None) -> dict[str, Any]:
+    """:func:`solve_reference` for a compiled :class:`System`: the direct weights of the Green's function (or
+    of ``green``), the march, the series named."""
+    settings, speed = system.settings, system.speed
     if green is None:
-        green = track_green_function(track, speed, settings)
-    elif not (math.isclose(green.dt, dt) and math.isclose(green.speed, speed)):
+        green = track_green_function(system.scenario.track, speed, settings)
+    elif not (math.isclose(green.dt, settings.dt) and math.isclose(green.speed, speed)):
         raise ParameterError(f"green function is for dt={green.dt:g} s, V={green.speed:g} m/s, not this run")
-    check_memory(green.static_compliance, track, speed)
-    n = window_steps(wagon, speed, settings)
-    check_series_memory(n, settings)
-    t = np.arange(n + 1) * dt
-    r = flat_excitation(t, speed, wagon.wheel_radius, flat)
-
-    Qo = wagon.static_load
-    kH = linear_stiffness(Qo, contact)
-    CH = contact.hertz_constant
-    delta_o = Qo / kH if contact.law == "linear" else static_deflection(Qo, CH)
-    c = green.weights
-    c0 = float(c[0])
-    c_rev = c[:0:-1].copy()  # c_M, ..., c_1: history weights, oldest first
-    M = c_rev.size
-
-    dQ = np.zeros(n + 1)
-    rail = np.zeros(n + 1)
-    out = {name: np.zeros(n + 1) for name in ("zc", "zw", "vc", "vw", "friction", "ac", "aw")}
-    stuck = np.ones(n + 1, dtype=bool)
-    model = WagonModel(wagon)
-    s = WagonState()
-    acc = Accumulator(Qo, dt, Passages.of(wagon.wheel_radius, flat.length, settings.revolutions))
-
-    for i in range(1, n + 1):
-        m = min(i, M)
-        history = float(np.dot(c_rev[M - m :], dQ[i - m : i]))
-
-        def dynamic_force(zw: float, i: int = i, history: float = history) -> float:
-            q = contact_force(delta_o + zw - history - r[i], c0, Qo, contact.law, kH, CH)  # Eq. (18)
-            return q - Qo
-
-        broke = model.step(s, dt, dynamic_force)
-        acc.add(speed * (i * dt) / (2.0 * math.pi * wagon.wheel_radius), Qo + s.dQ, s.ac, s.stuck, broke, s.event_acc)
-        dQ[i] = s.dQ
-        rail[i] = history + c0 * s.dQ
-        out["zc"][i], out["zw"][i], out["vc"][i], out["vw"][i] = s.zc, s.zw, s.vc, s.vw
-        out["friction"][i], out["ac"][i], out["aw"][i] = s.friction, s.ac, s.aw
-        stuck[i] = s.stuck
-        if not (math.isfinite(s.zw) and math.isfinite(s.dQ)):
-            raise NumericalError(f"non-finite state at step {i} (t = {i * dt:.6g} s)")
-
-    return {
-        "t": t,
-        "Q": Qo + dQ,
-        "dQ": dQ,
-        "rail": rail,
-        "r": r,
-        "elastic": wagon.suspension_stiffness * (out["zc"] - out["zw"]),
-        "stuck": stuck,
-        **out,
-        "metrics": acc.result(),
-    }
+    memory = direct_memory(system, green.weights, green.static_compliance)
+    check_series_memory(system.steps, settings)
+    return named_series(system, march_reference(system, memory))

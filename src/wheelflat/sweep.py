@@ -36,7 +36,7 @@ import numpy as np
 from . import __version__, presets
 from ._io import write_atomic, write_atomic_many, write_error
 from ._signals import interrupts_checked, interrupts_deferred
-from .checks import LONG_RUN, check_run, duration, run_seconds, steps_per_second
+from .checks import LONG_RUN, duration, run_seconds, steps_per_second
 from .cluster import (
     checked_start_method,
     checked_workers,
@@ -45,18 +45,19 @@ from .cluster import (
     import_in_background,
     quiet_distributed,
 )
-from .contact import linear_stiffness
-from .fast import solve_fast
+from .fast import march_fast
 from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
+from .memory import TrackMemory
 from .metrics import METRICS
 from .params import Contact, EnvironmentFault, Flat, ParameterError, SolverSettings, Track, Wagon
 from .registry import lookup
-from .solver import MARCH_VERSION, window_steps
+from .scenario import Scenario
+from .solver import MARCH_VERSION
 from .sweepspec import BASIC_AXES, SweepSpec, canonical_parameter
+from .system import compile_system, window_steps
 
 # a worker's share of a study's time steps is cut into about this many batches: fewer tasks cost less Dask
-# traffic (16 gave a 1,000-case study about 0.1 s more wall time on 2 workers than 4-11 did), more keep the
-# end balanced and lose less work to an interrupt
+# traffic, more keep the end balanced and lose less work to an interrupt
 BATCHES_PER_WORKER = 8
 
 
@@ -68,6 +69,11 @@ def dimension_name(axis: str) -> str:
 
     name = axis.replace(".", "_")
     return f"{name}_axis" if name in STUDY_VARIABLES else name
+
+
+def case_scenario(spec: SweepSpec, case: dict[str, Any]) -> Scenario:
+    """The scenario of one case (SI): presets, then the case's ``--set`` values; checked as a whole."""
+    return Scenario(*case_parameters(spec, case))
 
 
 def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track, Contact, Flat, float]:
@@ -131,7 +137,7 @@ def kernel_task(track: Track, speed: float, settings: SolverSettings) -> TrackKe
     return track_kernel(track, speed, settings)
 
 
-def batch_task(items: list[tuple[str, Wagon, Track, Contact, Flat, float]], settings: SolverSettings,
+def batch_task(items: list[tuple[str, Scenario]], settings: SolverSettings,
                kernel: TrackKernel) -> list[tuple[str, dict[str, Any]]]:  # fmt: skip
     """Dask task: run a batch of cases sharing one kernel; returns (case key, metrics) pairs."""
     import warnings
@@ -139,13 +145,12 @@ def batch_task(items: list[tuple[str, Wagon, Track, Contact, Flat, float]], sett
     out = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the mu_s < mu_c note is given once, by the client
-        for key, wagon, track, contact, flat, speed in items:
-            m = solve_fast(
-                wagon=wagon, track=track, contact=contact, flat=flat, speed=speed, settings=settings,
-                kernel=kernel, keep_series=False,
-            )["metrics"]  # fmt: skip
-            m["static_load_N"] = wagon.static_load
-            m["contact_stiffness_N_m"] = linear_stiffness(wagon.static_load, contact)
+        for key, scenario in items:
+            system = compile_system(scenario, settings)
+            memory = TrackMemory.single(kernel.near, kernel.poles, kernel.residues)
+            m = march_fast(system, memory, keep_series=False)["metrics"]
+            m["static_load_N"] = scenario.wagon.static_load
+            m["contact_stiffness_N_m"] = system.contact_stiffness
             out.append((key, m))
     return out
 
@@ -361,16 +366,16 @@ def run_sweep(
             f"the study has {spec.size:,} cases, more than {limit:,}; add --max-cases {spec.size} to run it"
         )
     cases = spec.cases()
-    params = []
+    params: list[Scenario] = []
     for c in cases:  # every case is checked here, before any work is sent out
         try:
-            p = case_parameters(spec, c)
-            check_run(*p[:4], p[4], s)
+            p = case_scenario(spec, c)
+            compile_system(p, s)  # checks the settings against the case
         except ParameterError as e:
             raise ParameterError(f"case {_describe(c)}: {e}") from None
         params.append(p)
-    keys = [case_key(*p, s) for p in params]
-    steps = sum(window_steps(p[0], p[4], s) for p in params)
+    keys = [case_key(p.wagon, p.track, p.contact, p.flat, p.speed, s) for p in params]
+    steps = sum(window_steps(p.wagon, p.speed, s) for p in params)
     seconds = run_seconds(steps) / (n_workers or 1)
     if seconds > LONG_RUN and not quiet:
         on = f"{n_workers} worker{'s' * (n_workers != 1)}" if n_workers else "one worker (divide by their number)"
@@ -423,7 +428,7 @@ def run_sweep(
 
 
 def _compute(
-    todo: list[int], keys: list[str], params: list[Any], s: SolverSettings, store: CaseStore,
+    todo: list[int], keys: list[str], params: list[Scenario], s: SolverSettings, store: CaseStore,
     open_client: Callable[[], tuple[Any, Any]], batch_size: int | None, quiet: bool, reused: int, total: int,
     check: Callable[[], None], wait_for_workers: bool = False,
 ) -> None:  # fmt: skip
@@ -431,9 +436,8 @@ def _compute(
 
     groups: dict[tuple[Track, float], list[int]] = defaultdict(list)
     for i in todo:
-        wagon, track, contact, flat, speed = params[i]
-        groups[(track, speed)].append(i)
-    cost = {i: window_steps(params[i][0], params[i][4], s) for i in todo}  # time steps of each case
+        groups[(params[i].track, params[i].speed)].append(i)
+    cost = {i: window_steps(params[i].wagon, params[i].speed, s) for i in todo}  # time steps of each case
     client = cluster = loading = None
     try:
         with interrupts_deferred():  # a cluster interrupted half-started leaves processes and tracebacks
@@ -451,7 +455,7 @@ def _compute(
         tracks, speeds = [g[0] for g in needed], [g[1] for g in needed]
         kernels = dict(zip(needed, client.map(kernel_task, tracks, speeds, [s] * len(needed), pure=False), strict=True))
         futures = client.map(
-            batch_task, [[(keys[j], *params[j]) for j in batch] for _, batch in plan], [s] * len(plan),
+            batch_task, [[(keys[j], params[j]) for j in batch] for _, batch in plan], [s] * len(plan),
             [kernels[g] for g, _ in plan], pure=False,
         )  # fmt: skip
         with _progress(quiet) as bar:

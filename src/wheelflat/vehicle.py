@@ -1,173 +1,366 @@
-"""Quarter wagon with a dry-friction suspension: the 2-DOF oscillator of Eqs. (3)-(4).
+"""Vehicles as data: rigid bodies, suspension elements (spring and dry friction) and wheels; the readable step.
 
-Dynamic displacements from static equilibrium, z positive downward::
+A vehicle is a set of coordinates z (dynamic displacements from static equilibrium, down positive; a pitch
+angle counts as one) with a diagonal mass matrix, joined by suspension elements. Element e acts along its
+deflection ``u_e = b_e . z`` (its row of :attr:`Vehicle.shape`) with a linear spring ``k_e`` and Coulomb dry
+friction whose normal load is the element's load ``N_e = W_e + k_e u_e`` (docs/paper.md, note 7); wheel w
+sits on coordinate ``wheel_dof[w]`` and takes the dynamic contact force ``-dQ_w``::
 
-    Mc zc'' + k (zc - zw) - Ff = 0
-    Mw zw'' + k (zw - zc) + Ff = -dQ                                   Eq. (3)
+    M z'' = sum_e b_e (-k_e u_e + Ff_e) - sum_w e_w dQ_w                       Eq. (3)
+    slip  (b_e . z' != 0):  Ff_e = -mu_c N_e sgn(b_e . z')
+    stick (b_e . z' == 0):  |Ff_e| <= mu_s N_e                                 Eq. (4)
 
-Coulomb friction whose normal load is the suspension load N = Mc g + k (zc - zw) (docs/paper.md, note 7)::
-
-    slip  (zc' != zw'):  Ff = -mu_c N sgn(zc' - zw')
-    stick (zc' == zw'):  |Ff| <= mu_s N                                  Eq. (4)
-
-While stuck, both bodies share one acceleration ``-dQ / (Mc + Mw)`` and the friction force is the
-demand ``Ff = k u - Mc dQ / (Mc + Mw)`` (u = zc - zw). When the printed coefficients have
-mu_s < mu_c (docs/paper.md, note 6), a demand between mu_s N and mu_c N can neither stick nor slip
-consistently; stick is kept while ``|demand| <= max(mu_s, mu_c) N``, which makes the answer converge
-with the time step.
+The friction forces of the stuck elements S are the constraint forces that keep ``b_e . z'' = 0``:
+``G_SS lambda = -B_S M^-1 f`` with ``G = B M^-1 B^T`` (:attr:`Vehicle.coupling`). For the quarter wagon
+(:func:`quarter_wagon`: z = (zc, zw), b = (1, -1)) this is the paper's demand ``k u - Mc dQ / (Mc + Mw)``.
+When the printed coefficients have mu_s < mu_c (docs/paper.md, note 6) a demand between mu_s N and mu_c N can
+neither stick nor slip consistently; stick is kept while ``|demand| <= max(mu_s, mu_c) N`` (``mu_stick``),
+which makes the answer converge with the time step.
 
 The integrator is velocity Verlet (kick-drift-kick), second order for smooth motion. Both events are
 placed inside the step, at the fraction theta found by linear interpolation:
 
-* slip -> stick: the relative velocity changes sign during the step; the bodies take their common
-  (momentum-conserving) velocity and stick if the demand allows it, else the slip reverses and has run
-  the rest of the step, (1 - theta) dt, the other way;
+* slip -> stick: the element's relative velocity changes sign during the step; the velocities lose their
+  component along the element (momentum is conserved: for the quarter wagon both bodies take their common
+  velocity) and it sticks if the demand allows it, else the slip reverses and has run the rest of the step,
+  (1 - theta) dt, the other way;
 * stick -> slip (breakaway): the demand crosses the limit ``mu_stick N`` during the step; the bodies moved
-  together up to theta and slip from there, so their relative velocity at the end of the step is that of
+  together up to theta and slip from there, so the relative velocity at the end of the step is that of
   (1 - theta) dt of slip.
 
-At each event the carbody acceleration jumps; its values on both sides of the jump, at theta, go into
-``event_acc`` so that the largest carbody acceleration converges at the solver's order even where the
-jump is the peak (a static coefficient above the kinetic one).
+At each event the observed (carbody) acceleration jumps; its values on both sides of the jump, at theta,
+go into ``event_acc`` so that the largest carbody acceleration converges at the solver's order even where
+the jump is the peak (a static coefficient above the kinetic one). Events of several elements in one step
+are placed one after the other, each with its own theta.
+
+This module is the reference: short and direct, in plain Python. The fast solver's compiled loop
+(:mod:`wheelflat.fast`) repeats it over the same arrays, and the tests hold the two to 1e-12.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 
-from .params import Wagon
+import numpy as np
+
+from .params import ParameterError, Wagon
 
 
-@dataclass
-class WagonState:
-    """Mutable state of the quarter wagon during a run (dynamic parts, SI).
+@dataclass(frozen=True, eq=False)
+class Vehicle:
+    """A vehicle as arrays (SI): what the time march needs, whatever the number of bodies and wheels.
 
     Attributes
     ----------
-    zc, zw : carbody and wheel displacement [m]
-    vc, vw : their velocities [m/s]
-    ac, aw : their accelerations [m/s^2]
-    friction : suspension friction force Ff [N]
-    dQ : dynamic contact force [N]
-    stuck : whether the suspension is locked
-    direction : sign of the relative velocity zc' - zw' while slipping [-]
-    event_acc : largest |carbody acceleration| at a stick/slip event inside the last step, else 0 [m/s^2]
+    dofs : names of the coordinates z, e.g. ``("zc", "zw")``
+    mass : diagonal of the mass matrix [kg] (or [kg m^2] for a rotation)
+    shape : element deflections ``u = shape @ z`` [-] (or [m] per [rad]), one row per suspension element
+    stiffness : spring of each element k [N/m]
+    preload : the element's load at static equilibrium W (its friction's normal load at u = 0) [N]
+    mu_kinetic : kinetic friction coefficient of each element [-]
+    mu_stick : the stick limit's coefficient, max(mu_s, mu_c) (docs/paper.md, note 6) [-]
+    wheel_dof : the coordinate each wheel sits on
+    observed : the carbody acceleration that the metrics report is ``observed @ z''`` [-]
+    coupling : ``G = shape M^-1 shape^T``, how the element constraints couple through the bodies [1/kg]
     """
 
-    zc: float = 0.0
-    zw: float = 0.0
-    vc: float = 0.0
-    vw: float = 0.0
-    ac: float = 0.0
-    aw: float = 0.0
-    friction: float = 0.0
-    dQ: float = 0.0
-    stuck: bool = True
-    direction: float = 0.0
+    dofs: tuple[str, ...]
+    mass: np.ndarray
+    shape: np.ndarray
+    stiffness: np.ndarray
+    preload: np.ndarray
+    mu_kinetic: np.ndarray
+    mu_stick: np.ndarray
+    wheel_dof: np.ndarray
+    observed: np.ndarray
+    coupling: np.ndarray = field(init=False)
+
+    def __post_init__(self) -> None:
+        n, m = len(self.dofs), len(self.stiffness)
+        want = {"mass": (n,), "shape": (m, n), "stiffness": (m,), "preload": (m,), "mu_kinetic": (m,),
+                "mu_stick": (m,), "observed": (n,)}  # fmt: skip
+        arrays = {name: np.ascontiguousarray(getattr(self, name), dtype=float) for name in want}
+        for name, a in arrays.items():
+            if a.shape != want[name] or not math.isfinite(a.sum()):
+                raise ParameterError(f"vehicle.{name} has shape {a.shape}, expected {want[name]} finite values")
+            object.__setattr__(self, name, a)
+        wd = np.ascontiguousarray(self.wheel_dof, dtype=np.int64)
+        if wd.ndim != 1 or wd.size == 0 or not all(0 <= d < n for d in wd.tolist()):
+            raise ParameterError(f"vehicle.wheel_dof = {wd.tolist()} does not name coordinates 0..{n - 1}")
+        object.__setattr__(self, "wheel_dof", wd)
+        if not all(m > 0 for m in self.mass.tolist()):
+            raise ParameterError(f"vehicle.mass = {self.mass.tolist()} [kg]: every mass must be positive")
+        object.__setattr__(self, "coupling", np.dot(self.shape / self.mass, self.shape.T))
+
+    @property
+    def is_quarter(self) -> bool:
+        """Whether this is the quarter wagon's layout (:func:`quarter_wagon`): coordinates (carbody, wheel),
+        one element ``u = zc - zw``, the wheel on the second coordinate, the carbody observed."""
+        flag = self.__dict__.get("_quarter")
+        if flag is None:
+            flag = bool(
+                len(self.dofs) == 2 and self.n_elements == 1 and self.wheel_dof.tolist() == [1]
+                and self.shape.tolist() == [[1.0, -1.0]] and self.observed.tolist() == [1.0, 0.0]
+            )  # fmt: skip
+            object.__setattr__(self, "_quarter", flag)
+        return flag
+
+    @property
+    def lists(self) -> _Lists:
+        """The same numbers as plain Python floats and lists, for the reference step (made once)."""
+        py = self.__dict__.get("_lists")
+        if py is None:
+            py = _Lists(
+                n=len(self.dofs), m=self.n_elements, mass=self.mass.tolist(), shape=self.shape.tolist(),
+                shape_t=self.shape.T.tolist(),
+                stiffness=self.stiffness.tolist(), preload=self.preload.tolist(), mu_kinetic=self.mu_kinetic.tolist(),
+                mu_stick=self.mu_stick.tolist(), wheel_dof=self.wheel_dof.tolist(), observed=self.observed.tolist(),
+                coupling=self.coupling.tolist(),
+            )  # fmt: skip
+            object.__setattr__(self, "_lists", py)
+        return py
+
+    @property
+    def n_wheels(self) -> int:
+        return int(self.wheel_dof.size)
+
+    @property
+    def n_elements(self) -> int:
+        return int(self.stiffness.size)
+
+
+@dataclass(frozen=True)
+class _Lists:
+    """:class:`Vehicle`'s arrays as lists (the attributes of the same names; n coordinates, m elements)."""
+
+    n: int
+    m: int
+    mass: list[float]
+    shape: list[list[float]]
+    shape_t: list[list[float]]
+    stiffness: list[float]
+    preload: list[float]
+    mu_kinetic: list[float]
+    mu_stick: list[float]
+    wheel_dof: list[int]
+    observed: list[float]
+    coupling: list[list[float]]
+
+
+def quarter_wagon(wagon: Wagon) -> Vehicle:
+    """The paper's quarter wagon (Sect. 2.1, Eqs. 3-4): 1/4 carbody over 1/2 wheelset, one friction element."""
+    return Vehicle(
+        dofs=("zc", "zw"),
+        mass=np.array([wagon.carbody_mass, wagon.wheel_mass]),
+        shape=np.array([[1.0, -1.0]]),  # u = zc - zw
+        stiffness=np.array([wagon.suspension_stiffness]),
+        preload=np.array([wagon.carbody_mass * wagon.gravity]),  # N = Mc g + k u
+        mu_kinetic=np.array([wagon.friction_kinetic]),
+        mu_stick=np.array([max(wagon.friction_static, wagon.friction_kinetic)]),  # docs/paper.md, note 6
+        wheel_dof=np.array([1]),
+        observed=np.array([1.0, 0.0]),
+    )
+
+
+@dataclass
+class VehicleState:
+    """Mutable state of a vehicle during a run (dynamic parts, SI), as plain lists.
+
+    Attributes
+    ----------
+    z, v, a : displacements [m], velocities [m/s], accelerations [m/s^2] of the coordinates
+    friction : friction force Ff of each element [N]
+    stuck : whether each element is locked
+    direction : sign of each slipping element's relative velocity ``b . z'`` [-]
+    demand : the friction force that would keep each element locked, at its last stuck solve [N]
+    dQ : dynamic contact force of each wheel [N]
+    event_acc : largest |observed acceleration| at a stick/slip event inside the last step, else 0 [m/s^2]
+    """
+
+    z: list[float]
+    v: list[float]
+    a: list[float]
+    friction: list[float]
+    stuck: list[bool]
+    direction: list[float]
+    demand: list[float]
+    dQ: list[float]
     event_acc: float = 0.0
 
+    @classmethod
+    def at_rest(
+        cls, vehicle: Vehicle, z: Sequence[float] | None = None, dQ: Sequence[float] | None = None
+    ) -> VehicleState:
+        """At rest with every element locked, at displacements z [m] under dynamic forces dQ [N] (default 0)."""
+        n, m = len(vehicle.dofs), vehicle.n_elements
+        return cls(
+            z=[float(x) for x in (z if z is not None else [0.0] * n)],
+            v=[0.0] * n,
+            a=[0.0] * n,
+            friction=[0.0] * m,
+            stuck=[True] * m,
+            direction=[0.0] * m,
+            demand=[0.0] * m,
+            dQ=[float(x) for x in (dQ if dQ is not None else [0.0] * vehicle.n_wheels)],
+        )
 
-class WagonModel:
-    """Constants of Eqs. (3)-(4) and the per-step update, for one wagon.
 
-    Parameters
-    ----------
-    wagon : masses [kg], stiffness [N/m], friction coefficients [-], gravity [m/s^2]
+def _dot(row: Sequence[float], x: Sequence[float]) -> float:
+    """sum_d row[d] x[d], in order from 0.0, as the compiled loops add (plain loops: a comprehension or a zip
+    costs more than the arithmetic at these sizes)."""
+    total = 0.0
+    for d in range(len(row)):
+        total += row[d] * x[d]
+    return total
+
+
+def normal_loads(veh: Vehicle, z: Sequence[float]) -> list[float]:
+    """N_e = W_e + k_e u_e, never negative [N] (Eq. 4)."""
+    p = veh.lists
+    return [max(p.preload[e] + p.stiffness[e] * _dot(p.shape[e], z), 0.0) for e in range(p.m)]
+
+
+def forces(veh: Vehicle, s: VehicleState, check: bool = True) -> list[int]:
+    """Set the friction forces and accelerations of ``s`` for its displacements, contact forces and stuck set.
+
+    With ``check``, a locked element whose demand exceeds ``mu_stick N`` breaks loose (the one furthest over
+    its limit first, then the rest are solved again); returns the elements that broke loose here.
     """
+    p = veh.lists
+    n, m = p.n, p.m
+    broke = []
+    while True:
+        f = [0.0] * n
+        N = [0.0] * m
+        for e in range(m):
+            b = p.shape[e]
+            u = _dot(b, s.z)
+            N[e] = max(p.preload[e] + p.stiffness[e] * u, 0.0)  # Eq. (4): N = W + k u
+            slip = 0.0 if s.stuck[e] else -p.mu_kinetic[e] * N[e] * s.direction[e]  # Eq. (4), slip
+            coef = -p.stiffness[e] * u + slip
+            for d in range(n):
+                f[d] += b[d] * coef
+        for w in range(len(p.wheel_dof)):
+            f[p.wheel_dof[w]] -= s.dQ[w]
+        S = [e for e in range(m) if s.stuck[e]]
+        # the constraint forces of the stuck set: G_SS lambda = -B_S M^-1 f
+        f_m = [0.0] * n
+        for d in range(n):
+            f_m[d] = f[d] / p.mass[d]
+        rhs = [-_dot(p.shape[e], f_m) for e in S]
+        if len(S) > 1:
+            lam = np.linalg.solve(veh.coupling[np.ix_(S, S)], rhs).tolist()
+        else:
+            lam = [rhs[0] / p.coupling[S[0]][S[0]]] if S else []
+        worst, excess = -1, 0.0
+        for q in range(len(S)):
+            e = S[q]
+            s.demand[e] = lam[q]
+            over = abs(lam[q]) - p.mu_stick[e] * N[e]
+            if check and over > excess:
+                worst, excess = e, over
+        if worst < 0:
+            break
+        s.stuck[worst] = False
+        # friction keeps its direction, at the kinetic level: it opposes the relative motion that the
+        # excess demand starts
+        s.direction[worst] = -1.0 if s.demand[worst] > 0 else 1.0
+        broke.append(worst)
+    for q in range(len(S)):
+        b = p.shape[S[q]]
+        for d in range(n):
+            f[d] += b[d] * lam[q]
+    for e in range(m):
+        s.friction[e] = s.demand[e] if s.stuck[e] else -p.mu_kinetic[e] * N[e] * s.direction[e]
+    a = [0.0] * n
+    for d in range(n):
+        a[d] = f[d] / p.mass[d]  # Eq. (3)
+    s.a = a
+    return broke
 
-    def __init__(self, wagon: Wagon) -> None:
-        self.mc = wagon.carbody_mass
-        self.mw = wagon.wheel_mass
-        self.k = wagon.suspension_stiffness
-        self.mu_kinetic = wagon.friction_kinetic
-        self.mu_stick = max(wagon.friction_static, wagon.friction_kinetic)  # docs/paper.md, note 6
-        self.suspension_load = wagon.carbody_mass * wagon.gravity
-        self.total_mass = wagon.carbody_mass + wagon.wheel_mass
 
-    def normal_load(self, u: float) -> float:
-        """N = Mc g + k u, never negative [N] (Eq. 4)."""
-        return max(self.suspension_load + self.k * u, 0.0)
+def observed_acceleration(
+    veh: Vehicle, z: Sequence[float], dQ: Sequence[float], stuck: Sequence[bool], direction: Sequence[float]
+) -> float:
+    """The observed (carbody) acceleration in the state (z, dQ) with this stuck set and these directions [m/s^2]."""
+    m, n = veh.n_elements, len(z)
+    probe = VehicleState(list(z), [0.0] * n, [0.0] * n, [0.0] * m, list(stuck), list(direction), [0.0] * m, list(dQ))
+    forces(veh, probe, check=False)
+    return _dot(veh.lists.observed, probe.a)
 
-    def stick_demand(self, u: float, dQ: float) -> float:
-        """Friction force that keeps the suspension locked under dQ [N]."""
-        return self.k * u - self.mc * dQ / self.total_mass
 
-    def forces(self, s: WagonState, u: float) -> bool:
-        """Set friction and accelerations of ``s`` for the spring deflection u [m].
+def _along(veh: Vehicle, e: int, x: Sequence[float]) -> list[float]:
+    """The part of the motion x that moves element e: ``M^-1 b (b . x) / (b M^-1 b)``; x minus it keeps
+    ``b . x = 0`` and the momentum of x."""
+    p = veh.lists
+    b = p.shape[e]
+    scale = _dot(b, x) / p.coupling[e][e]
+    return [b[d] / p.mass[d] * scale for d in range(len(x))]
 
-        Returns True when a locked suspension breaks loose here (a stick -> slip transition).
-        """
-        broke = False
-        if s.stuck:
-            demand = self.stick_demand(u, s.dQ)
-            if abs(demand) <= self.mu_stick * self.normal_load(u):
-                s.friction = demand
-                s.ac = s.aw = -s.dQ / self.total_mass
-                return False
-            s.stuck = False
-            broke = True
-            # friction keeps its direction, at the kinetic level: it opposes the relative motion
-            # that the excess demand starts
-            s.direction = -1.0 if demand > 0 else 1.0
-        s.friction = -self.mu_kinetic * self.normal_load(u) * s.direction  # Eq. (4), slip
-        s.ac = (-self.k * u + s.friction) / self.mc  # Eq. (3)
-        s.aw = (self.k * u - s.friction - s.dQ) / self.mw  # Eq. (3)
-        return broke
 
-    def slip_acceleration(self, u: float, direction: float) -> float:
-        """Carbody acceleration while slipping in ``direction`` at deflection u [m/s^2] (Eqs. 3-4)."""
-        return (-self.k * u - self.mu_kinetic * self.normal_load(u) * direction) / self.mc
+def _between(x0: Sequence[float], x1: Sequence[float], theta: float) -> list[float]:
+    """The state a fraction theta into the step, ``x0 + theta (x1 - x0)``."""
+    return [a + theta * (b - a) for a, b in zip(x0, x1, strict=True)]
 
-    def step(self, s: WagonState, dt: float, contact: Callable[[float], float]) -> bool:
-        """Advance ``s`` by one step of velocity Verlet; ``contact(zw)`` returns dQ at the new step [N].
 
-        The stick/slip events inside the step are placed as the module docstring says. Returns True when
-        the suspension went from stick to slip during the step.
-        """
-        v_start = s.vc - s.vw
-        u_start, dQ_start, ac_start = s.zc - s.zw, s.dQ, s.ac
-        was_stuck = s.stuck
-        vc = s.vc + 0.5 * dt * s.ac
-        vw = s.vw + 0.5 * dt * s.aw
-        s.zc += dt * vc
-        s.zw += dt * vw
-        s.dQ = contact(s.zw)
-        u = s.zc - s.zw
-        broke = self.forces(s, u)
-        s.vc = vc + 0.5 * dt * s.ac
-        s.vw = vw + 0.5 * dt * s.aw
-        v_end = s.vc - s.vw
-        s.event_acc = 0.0
-        M = self.total_mass
-        if broke and was_stuck:
-            # the demand crossed the limit at theta (both are linear in u and dQ): stuck before, slipping after
-            sign = -s.direction  # the sign of the demand that broke the stick
-            g0 = sign * self.stick_demand(u_start, dQ_start) - self.mu_stick * self.normal_load(u_start)
-            g1 = sign * self.stick_demand(u, s.dQ) - self.mu_stick * self.normal_load(u)
+def step(veh: Vehicle, s: VehicleState, dt: float, contact: Callable[[list[float]], list[float]]) -> int:
+    """Advance ``s`` by one step of velocity Verlet; ``contact(z at the wheels)`` returns the wheels' dQ [N].
+
+    The stick/slip events inside the step are placed as the module docstring says. Returns the number of
+    elements that went from stick to slip during the step.
+    """
+    p = veh.lists
+    coords = range(p.n)
+    # the state at the start (z, v, a and dQ are replaced by new lists below, the element lists change in place)
+    z0, v0, a0, dQ0 = s.z, s.v, s.a, s.dQ
+    fr0, stuck0, dir0 = list(s.friction), list(s.stuck), list(s.direction)
+    vh, z = [0.0] * p.n, [0.0] * p.n
+    for d in coords:
+        vh[d] = v0[d] + 0.5 * dt * a0[d]
+        z[d] = z0[d] + dt * vh[d]
+    s.z = z
+    s.dQ = list(contact([z[d] for d in p.wheel_dof]))
+    broke = forces(veh, s)
+    v = [0.0] * p.n
+    for d in coords:
+        v[d] = vh[d] + 0.5 * dt * s.a[d]
+    s.v = v
+    s.event_acc = 0.0
+    for e in range(p.m):
+        if e in broke:
+            # the demand crossed the limit at theta (both are linear in z and dQ): stuck before, slipping after
+            sign = -s.direction[e]  # the sign of the demand that broke the stick
+            g0 = sign * fr0[e] - p.mu_stick[e] * normal_loads(veh, z0)[e]
+            g1 = sign * s.demand[e] - p.mu_stick[e] * normal_loads(veh, s.z)[e]
             theta = min(max(g0 / (g0 - g1), 0.0), 1.0) if g1 != g0 else 0.0
-            u_b = u_start + theta * (u - u_start)
-            a_stuck = -(dQ_start + theta * (s.dQ - dQ_start)) / M
-            s.event_acc = max(abs(a_stuck), abs(self.slip_acceleration(u_b, s.direction)))
-            v = (self.mc * s.vc + self.mw * s.vw) / M  # friction leaves momentum alone
-            v_rel = (s.ac - s.aw) * (1.0 - theta) * dt
-            s.vc = v + self.mw / M * v_rel
-            s.vw = v - self.mc / M * v_rel
-        elif not s.stuck and not broke and v_end * s.direction <= 0.0:
+            z_t, dQ_t = _between(z0, s.z, theta), _between(dQ0, s.dQ, theta)
+            a_stuck = observed_acceleration(veh, z_t, dQ_t, stuck0, dir0)
+            a_slip = observed_acceleration(veh, z_t, dQ_t, s.stuck, s.direction)
+            s.event_acc = max(s.event_acc, abs(a_stuck), abs(a_slip))
+            # friction leaves momentum alone: the relative velocity is that of (1 - theta) dt of slip
+            lock, slip = _along(veh, e, s.v), _along(veh, e, s.a)
+            s.v = [s.v[d] - lock[d] + (1.0 - theta) * dt * slip[d] for d in coords]
+        elif not stuck0[e] and not s.stuck[e]:
+            v_end = _dot(p.shape[e], s.v)
+            if v_end * s.direction[e] > 0.0:
+                continue
+            v_start = _dot(p.shape[e], v0)
             theta = min(max(v_start / (v_start - v_end), 0.0), 1.0) if v_start != v_end else 1.0
-            u_t = u_start + theta * (u - u_start)
-            a_slip = ac_start + theta * (s.ac - ac_start)  # the slip's own acceleration up to the event
-            a_stuck = -(dQ_start + theta * (s.dQ - dQ_start)) / M
-            v = (self.mc * s.vc + self.mw * s.vw) / M  # friction leaves momentum alone
-            s.vc = s.vw = v
-            s.stuck = True
-            if self.forces(s, u):
+            z_t, dQ_t = _between(z0, s.z, theta), _between(dQ0, s.dQ, theta)
+            a_slip = _dot(p.observed, a0) + theta * (_dot(p.observed, s.a) - _dot(p.observed, a0))
+            lock = _along(veh, e, s.v)
+            s.v = [s.v[d] - lock[d] for d in coords]  # momentum kept, b . v = 0
+            s.stuck[e] = True
+            if e in forces(veh, s):
                 # the demand exceeds the limit: the slip reverses at once (not a new stick -> slip
                 # transition) and has slipped the rest of the step in the new direction
-                v_rel = (s.ac - s.aw) * (1.0 - theta) * dt
-                s.vc = v + self.mw / M * v_rel
-                s.vw = v - self.mc / M * v_rel
-                s.event_acc = max(abs(a_slip), abs(self.slip_acceleration(u_t, s.direction)))
+                slip = _along(veh, e, s.a)
+                s.v = [s.v[d] + (1.0 - theta) * dt * slip[d] for d in coords]
+                a_rev = observed_acceleration(veh, z_t, dQ_t, s.stuck, s.direction)
+                s.event_acc = max(s.event_acc, abs(a_slip), abs(a_rev))
             else:
-                s.event_acc = max(abs(a_slip), abs(a_stuck))
-        return broke
+                a_stuck = observed_acceleration(veh, z_t, dQ_t, s.stuck, s.direction)
+                s.event_acc = max(s.event_acc, abs(a_slip), abs(a_stuck))
+    return len(broke)

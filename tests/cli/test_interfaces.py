@@ -37,12 +37,12 @@ def test_version_and_debug_after_the_subcommand(capsys):
 
 
 def test_debug_after_the_subcommand_shows_the_traceback(monkeypatch, capsys):
-    import wheelflat.api
+    import wheelflat.solver
 
-    def boom(**kw):
+    def boom(*args, **kw):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(wheelflat.api, "solve_reference", boom)
+    monkeypatch.setattr(wheelflat.solver, "solve_system", boom)
     assert main(["run", "--solver", "reference", "--debug"]) == 1
     assert "Traceback" in capsys.readouterr().err
 

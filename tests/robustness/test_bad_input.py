@@ -183,12 +183,12 @@ def test_settings_types(tmp_path):
 
 
 def test_internal_error_hides_traceback_unless_debug(monkeypatch, capsys):
-    import wheelflat.api
+    import wheelflat.solver
 
-    def boom(**kw):
+    def boom(*args, **kw):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(wheelflat.api, "solve_reference", boom)
+    monkeypatch.setattr(wheelflat.solver, "solve_system", boom)
     assert main(["run", "--solver", "reference"]) == 1
     err = capsys.readouterr().err
     assert "internal error: RuntimeError: boom" in err and "Traceback" not in err and "--debug" in err

@@ -397,15 +397,15 @@ def test_run_out_written_meanwhile_is_not_replaced_without_force(tmp_path, monke
     # two `run --out same` at once: the check before the work passed for both; the second must not replace
     import wheelflat.fast
 
-    real = wheelflat.fast.solve_fast
+    real = wheelflat.fast.solve_system
 
-    def meanwhile(**kw):
-        out = real(**kw)
+    def meanwhile(*args, **kw):
+        out = real(*args, **kw)
         (tmp_path / "o").mkdir(exist_ok=True)
         (tmp_path / "o" / "run.json").write_text("the other run's")
         return out
 
-    monkeypatch.setattr(wheelflat.fast, "solve_fast", meanwhile)
+    monkeypatch.setattr(wheelflat.fast, "solve_system", meanwhile)
     assert main(["run", "--revolutions", "0.6", "--out", str(tmp_path / "o")]) == 2
     assert "another process; add --force" in capsys.readouterr().err
     assert (tmp_path / "o" / "run.json").read_text() == "the other run's"

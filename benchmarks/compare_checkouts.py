@@ -1,0 +1,98 @@
+"""The time loop and a fresh `wheelflat run` of two checkouts, interleaved, on this machine.
+
+    python benchmarks/compare_checkouts.py --old /old/checkout/src [--rounds 15]
+
+The older checkout's package is imported a second time under the name ``wheelflat_old`` (its imports are
+relative), so that both time loops run in one process: each round times one metrics-only run of each case
+with the old code and then with the new (linear and Hertz contact, 10 and 120 km/h, the preset track,
+kernels cached and loops compiled first), and the table gives each checkout's fastest round and median. The
+fastest of many interleaved rounds is what a noisy shared machine disturbs least. The fresh run is the wall
+time of ``python -m wheelflat run`` with a warm disk cache, old and new processes alternating.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import warnings
+from pathlib import Path
+from types import ModuleType
+
+CASES = [(law, v) for law in ("linear", "hertz") for v in (10.0, 120.0)]
+
+
+def load_as(name: str, package_dir: Path) -> ModuleType:
+    """Import the package in ``package_dir`` under ``name``."""
+    spec = importlib.util.spec_from_file_location(
+        name, package_dir / "__init__.py", submodule_search_locations=[str(package_dir)]
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def steps(pkg: ModuleType, speed: float) -> int:
+    res = pkg.simulate(speed=speed, metrics_only=True)
+    return int(round(res.settings.revolutions * 2 * 3.141592653589793 * res.wagon.wheel_radius / speed / res.settings.dt))
+
+
+def fresh(src: Path, env: dict[str, str]) -> float:
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "wheelflat", "run"], env=dict(env, PYTHONPATH=str(src)), capture_output=True,
+                   check=True)  # fmt: skip
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--old", required=True, type=Path, help="the older checkout's src folder")
+    ap.add_argument("--new", type=Path, default=Path(__file__).resolve().parent.parent / "src")
+    ap.add_argument("--rounds", type=int, default=15)
+    args = ap.parse_args()
+    os.environ.setdefault("WHEELFLAT_CACHE_DIR", tempfile.mkdtemp(prefix="wheelflat-compare-"))
+    warnings.filterwarnings("ignore")
+    sys.path.insert(0, str(args.new))
+    import wheelflat as new
+
+    old = load_as("wheelflat_old", args.old / "wheelflat")
+    pkgs = {"old": old, "new": new}
+    times: dict[tuple[str, str, float], list[float]] = {}
+    n_steps = {v: steps(new, v / 3.6) for _, v in CASES}
+    for name, pkg in pkgs.items():  # compile, fit and cache first
+        for law, v in CASES:
+            pkg.simulate(speed=v / 3.6, contact=law, metrics_only=True)
+    for _ in range(args.rounds):
+        for law, v in CASES:
+            for name, pkg in pkgs.items():
+                t0 = time.perf_counter()
+                pkg.simulate(speed=v / 3.6, contact=law, metrics_only=True)
+                times.setdefault((name, law, v), []).append(time.perf_counter() - t0)
+    print(f"{sys.argv[0]}: {os.cpu_count()} CPUs, {args.rounds} interleaved rounds; time loop in M steps/s")
+    print(f"{'case':18s} {'old best':>9s} {'new best':>9s} {'new/old':>8s} {'old med':>9s} {'new med':>9s} {'new/old':>8s}")
+    for law, v in CASES:
+        n = n_steps[v] / 1e6
+        ob, nb = n / min(times[("old", law, v)]), n / min(times[("new", law, v)])
+        om, nm = n / statistics.median(times[("old", law, v)]), n / statistics.median(times[("new", law, v)])
+        print(f"{law + f' {v:.0f} km/h':18s} {ob:9.2f} {nb:9.2f} {nb / ob:8.3f} {om:9.2f} {nm:9.2f} {nm / om:8.3f}")
+    env = dict(os.environ)
+    walls: dict[str, list[float]] = {"old": [], "new": []}
+    for src in (args.old, args.new):  # warm the disk caches
+        fresh(src, env)
+    for _ in range(max(3, args.rounds // 3)):
+        for name, src in (("old", args.old), ("new", args.new)):
+            walls[name].append(fresh(src, env))
+    o, n = min(walls["old"]), min(walls["new"])
+    print(f"{'fresh run [s]':18s} {o:9.2f} {n:9.2f} {n / o:8.3f} {statistics.median(walls['old']):9.2f} "
+          f"{statistics.median(walls['new']):9.2f} {statistics.median(walls['new']) / statistics.median(walls['old']):8.3f}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,563 @@
+"""The compiled time loop for any vehicle layout: bodies, suspension elements and wheels as arrays.
+
+:func:`march_any` does the arithmetic of :func:`wheelflat.vehicle.step` over the compiled arrays of a
+:class:`wheelflat.system.System` (the number of wheels, friction elements and kernels is data). The quarter
+wagon runs on :mod:`wheelflat.fast_quarter`, the same step with its state in scalars, which numba keeps in
+registers (state in small arrays runs at a half to a third of its speed); tests hold both to the reference.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from ._loop import (
+    CHECK_EVERY,
+    M_ACC,
+    M_BAD_STEP,
+    M_DQMAX,
+    M_FIRST_Q,
+    M_LAST_A,
+    M_LOSS,
+    M_LOSS_COUNT,
+    M_LOSS_LONGEST,
+    M_QMAX,
+    M_QMIN,
+    M_SLIPPED,
+    M_TRANSITIONS,
+    close_impact,
+)
+from .contact import solve_contact
+from .memory import TrackMemory, commit, history, tail_table
+from .params import ParameterError
+from .system import COSINE_FLAT, P_DEPTH, P_HALF, P_RADIUS, P_SPEED, P_XI_MINUS, P_XI_PLUS, System
+
+
+@njit(cache=True, nogil=True)
+def _solve_stuck(coupling: np.ndarray, idx: np.ndarray, ns: int, rhs: np.ndarray, lam: np.ndarray) -> None:
+    """The constraint forces of several stuck elements, ``G_SS lam = rhs`` (vehicle.forces)."""
+    g = np.empty((ns, ns))
+    for p in range(ns):
+        for q in range(ns):
+            g[p, q] = coupling[idx[p], idx[q]]
+    lam[:ns] = np.linalg.solve(g, rhs[:ns])
+
+
+@njit(cache=True, nogil=True)
+def _forces(
+    mass: np.ndarray, shape: np.ndarray, stiffness: np.ndarray, preload: np.ndarray, mu_k: np.ndarray,
+    mu_stick: np.ndarray, coupling: np.ndarray, wheel_dof: np.ndarray,
+    z: np.ndarray, dQ: np.ndarray, stuck: np.ndarray, direction: np.ndarray, demand: np.ndarray,
+    friction: np.ndarray, a: np.ndarray, broke: np.ndarray, check: bool,
+    u: np.ndarray, N: np.ndarray, f: np.ndarray, idx: np.ndarray, rhs: np.ndarray, lam: np.ndarray,
+) -> int:  # fmt: skip
+    """vehicle.forces over arrays: friction forces and accelerations for z, dQ and the stuck set; with
+    ``check``, locked elements over their limit break loose (marked in ``broke``; their number returned)."""
+    nel, ndof = shape.shape
+    nb = 0
+    ns = 0
+    while True:
+        for d in range(ndof):
+            f[d] = 0.0
+        for e in range(nel):
+            ue = 0.0
+            for d in range(ndof):
+                ue += shape[e, d] * z[d]
+            u[e] = ue
+            N[e] = max(preload[e] + stiffness[e] * ue, 0.0)
+            slip = 0.0 if stuck[e] else -mu_k[e] * N[e] * direction[e]  # Eq. (4), slip
+            coef = -stiffness[e] * ue + slip
+            for d in range(ndof):
+                f[d] += shape[e, d] * coef
+        for w in range(wheel_dof.size):
+            f[wheel_dof[w]] -= dQ[w]
+        ns = 0
+        for e in range(nel):
+            if stuck[e]:
+                idx[ns] = e
+                ns += 1
+        for p in range(ns):
+            e = idx[p]
+            r = 0.0
+            for d in range(ndof):
+                r += shape[e, d] * (f[d] / mass[d])
+            rhs[p] = -r
+        if ns == 1:
+            lam[0] = rhs[0] / coupling[idx[0], idx[0]]
+        elif ns > 1:
+            _solve_stuck(coupling, idx, ns, rhs, lam)
+        worst = -1
+        excess = 0.0
+        for p in range(ns):
+            e = idx[p]
+            demand[e] = lam[p]
+            over = abs(lam[p]) - mu_stick[e] * N[e]
+            if check and over > excess:
+                worst = e
+                excess = over
+        if worst < 0:
+            break
+        stuck[worst] = False
+        direction[worst] = -1.0 if demand[worst] > 0 else 1.0
+        broke[worst] = True
+        nb += 1
+    for p in range(ns):
+        e = idx[p]
+        for d in range(ndof):
+            f[d] += shape[e, d] * lam[p]
+    for e in range(nel):
+        friction[e] = demand[e] if stuck[e] else -mu_k[e] * N[e] * direction[e]
+    for d in range(ndof):
+        a[d] = f[d] / mass[d]  # Eq. (3)
+    return nb
+
+
+@njit(cache=True, nogil=True)
+def _along(shape: np.ndarray, mass: np.ndarray, coupling: np.ndarray, e: int, x: np.ndarray, out: np.ndarray) -> None:
+    """vehicle._along: the part of x that moves element e, ``M^-1 b (b . x) / (b M^-1 b)``, into out."""
+    bx = 0.0
+    for d in range(x.size):
+        bx += shape[e, d] * x[d]
+    scale = bx / coupling[e, e]
+    for d in range(x.size):
+        out[d] = shape[e, d] / mass[d] * scale
+
+
+@njit(cache=True, fastmath=False, nogil=True)
+def march_any(
+    n: int, dt: float,
+    mass: np.ndarray, shape: np.ndarray, stiffness: np.ndarray, preload: np.ndarray, mu_k: np.ndarray,
+    mu_stick: np.ndarray, coupling: np.ndarray, wheel_dof: np.ndarray, observed: np.ndarray,
+    Qo: np.ndarray, hertz: np.ndarray, kH: np.ndarray, CH: np.ndarray, delta_o: np.ndarray,
+    in_wheel: np.ndarray, in_kind: np.ndarray, in_par: np.ndarray, impact_term: int,
+    near: np.ndarray, tail: np.ndarray,
+    complete: int, series: tuple, keep: bool, metrics: np.ndarray, stop: np.ndarray,
+) -> None:  # fmt: skip
+    nel, ndof = shape.shape
+    nw = wheel_dof.size
+    n0 = near.shape[2]
+    sz, sv, sa, sq, srail, sr, sfr, sst = series
+    # the track memory's state: ring buffers of the last n0 forces, the tail's recursions
+    buf = np.zeros((nw, 2 * n0))
+    tail_state = np.zeros((nw, nw, tail.shape[2], 2))
+    # the vehicle's state and work arrays
+    z = np.zeros(ndof)
+    v = np.zeros(ndof)
+    a = np.zeros(ndof)
+    z0 = np.zeros(ndof)
+    a0 = np.zeros(ndof)
+    vh = np.zeros(ndof)
+    zt = np.zeros(ndof)
+    work = np.zeros(ndof)
+    fwork = np.zeros(ndof)
+    awork = np.zeros(ndof)
+    friction = np.zeros(nel)
+    fr0 = np.zeros(nel)
+    stuck = np.ones(nel, dtype=np.bool_)
+    stuck0 = np.ones(nel, dtype=np.bool_)
+    st_work = np.ones(nel, dtype=np.bool_)
+    direction = np.zeros(nel)
+    dir0 = np.zeros(nel)
+    dir_work = np.zeros(nel)
+    demand = np.zeros(nel)
+    dem_work = np.zeros(nel)
+    fr_work = np.zeros(nel)
+    broke = np.zeros(nel, dtype=np.bool_)
+    br_work = np.zeros(nel, dtype=np.bool_)
+    bv0 = np.zeros(nel)
+    N0 = np.zeros(nel)
+    N1 = np.zeros(nel)
+    u = np.zeros(nel)
+    Nw = np.zeros(nel)
+    idx = np.zeros(nel, dtype=np.int64)
+    rhs = np.zeros(nel)
+    lam = np.zeros(nel)
+    dQ = np.zeros(nw)
+    dQ0 = np.zeros(nw)
+    dQt = np.zeros(nw)
+    hist = np.zeros(nw)
+    r = np.zeros(nw)
+    c0 = np.zeros(nw)
+    for w in range(nw):
+        c0[w] = near[w, w, 0]
+    measured = in_wheel[impact_term] if impact_term >= 0 else 0
+    imp_speed = in_par[impact_term, P_SPEED] if impact_term >= 0 else 0.0
+    imp_radius = in_par[impact_term, P_RADIUS] if impact_term >= 0 else 1.0
+    imp_xi_minus = in_par[impact_term, P_XI_MINUS] if impact_term >= 0 else 0.0
+    q_max = Qo[measured]
+    q_min = Qo[measured]
+    dq_max = 0.0
+    loss = 0
+    loss_run = 0
+    loss_longest = 0
+    loss_count = 0
+    acc_max = 0.0
+    slipped = False
+    transitions = 0
+    impact = -1
+    cur_q = 0.0
+    cur_a = 0.0
+    metrics[M_FIRST_Q : M_LAST_A + 1] = math.nan  # set by _close_impact
+    if keep:
+        for w in range(nw):
+            sq[0, w] = Qo[w]
+        for e in range(nel):
+            sst[0, e] = True
+    for i in range(1, n + 1):
+        if (i & CHECK_EVERY) == 0 and stop[0]:  # asked to stop (Ctrl-C, see _run_march)
+            metrics[M_BAD_STEP] = -2.0
+            return
+        # the wheels' inputs, Eqs. (13)-(15)
+        for w in range(nw):
+            r[w] = 0.0
+        for term in range(in_kind.size):
+            if in_kind[term] == COSINE_FLAT:
+                radius = in_par[term, P_RADIUS]
+                xi = in_par[term, P_SPEED] * (i * dt) / (2.0 * math.pi * radius)
+                frac = xi - math.floor(xi)
+                xi_minus = in_par[term, P_XI_MINUS]
+                if frac >= xi_minus and frac <= in_par[term, P_XI_PLUS]:
+                    phase = 2.0 * math.pi**2 * radius / in_par[term, P_HALF] * (frac - xi_minus)
+                    r[in_wheel[term]] += 0.5 * in_par[term, P_DEPTH] * (1.0 - math.cos(phase))
+        history(near, tail, buf, tail_state, i, hist)
+        # velocity Verlet: kick, drift (vehicle.step)
+        for e in range(nel):
+            bve = 0.0
+            for d in range(ndof):
+                bve += shape[e, d] * v[d]
+            bv0[e] = bve
+            fr0[e] = friction[e]
+            stuck0[e] = stuck[e]
+            dir0[e] = direction[e]
+            N0[e] = max(preload[e] + stiffness[e] * u[e], 0.0)
+            broke[e] = False
+        for d in range(ndof):
+            z0[d] = z[d]
+            a0[d] = a[d]
+            vh[d] = v[d] + 0.5 * dt * a[d]
+            z[d] += dt * vh[d]
+        for w in range(nw):
+            dQ0[w] = dQ[w]
+            dQ[w] = (
+                solve_contact(delta_o[w] + z[wheel_dof[w]] - hist[w] - r[w], c0[w], Qo[w], hertz[w], kH[w], CH[w])
+                - Qo[w]
+            )  # Eq. (18)
+        # forces (vehicle.forces, written out here: a call a step with the vehicle's arrays would cost more
+        # than the step, as numba counts references to every array argument of a call)
+        nbroke = 0
+        while True:
+            for d in range(ndof):
+                fwork[d] = 0.0
+            for e in range(nel):
+                ue = 0.0
+                for d in range(ndof):
+                    ue += shape[e, d] * z[d]
+                u[e] = ue
+                Nw[e] = max(preload[e] + stiffness[e] * ue, 0.0)
+                slip = 0.0 if stuck[e] else -mu_k[e] * Nw[e] * direction[e]  # Eq. (4), slip
+                coef = -stiffness[e] * ue + slip
+                for d in range(ndof):
+                    fwork[d] += shape[e, d] * coef
+            for w in range(nw):
+                fwork[wheel_dof[w]] -= dQ[w]
+            ns = 0
+            for e in range(nel):
+                if stuck[e]:
+                    idx[ns] = e
+                    ns += 1
+            for q in range(ns):
+                e = idx[q]
+                rr = 0.0
+                for d in range(ndof):
+                    rr += shape[e, d] * (fwork[d] / mass[d])
+                rhs[q] = -rr
+            if ns == 1:
+                lam[0] = rhs[0] / coupling[idx[0], idx[0]]
+            elif ns > 1:
+                _solve_stuck(coupling, idx, ns, rhs, lam)
+            worst = -1
+            excess = 0.0
+            for q in range(ns):
+                e = idx[q]
+                demand[e] = lam[q]
+                over = abs(lam[q]) - mu_stick[e] * Nw[e]
+                if over > excess:
+                    worst = e
+                    excess = over
+            if worst < 0:
+                break
+            stuck[worst] = False
+            direction[worst] = -1.0 if demand[worst] > 0 else 1.0
+            broke[worst] = True
+            nbroke += 1
+        for q in range(ns):
+            e = idx[q]
+            for d in range(ndof):
+                fwork[d] += shape[e, d] * lam[q]
+        for e in range(nel):
+            friction[e] = demand[e] if stuck[e] else -mu_k[e] * Nw[e] * direction[e]
+        for d in range(ndof):
+            a[d] = fwork[d] / mass[d]  # Eq. (3)
+        for e in range(nel):
+            N1[e] = Nw[e]
+        for d in range(ndof):
+            v[d] = vh[d] + 0.5 * dt * a[d]
+        event_acc = 0.0
+        for e in range(nel):
+            if broke[e]:
+                # breakaway inside the step (vehicle.step)
+                sign = -direction[e]
+                g0 = sign * fr0[e] - mu_stick[e] * N0[e]
+                g1 = sign * demand[e] - mu_stick[e] * N1[e]
+                theta = 0.0
+                if g1 != g0:
+                    theta = min(max(g0 / (g0 - g1), 0.0), 1.0)
+                for d in range(ndof):
+                    zt[d] = z0[d] + theta * (z[d] - z0[d])
+                for w in range(nw):
+                    dQt[w] = dQ0[w] + theta * (dQ[w] - dQ0[w])
+                st_work[:] = stuck0
+                dir_work[:] = dir0
+                _forces(
+                    mass,
+                    shape,
+                    stiffness,
+                    preload,
+                    mu_k,
+                    mu_stick,
+                    coupling,
+                    wheel_dof,
+                    zt,
+                    dQt,
+                    st_work,
+                    dir_work,
+                    dem_work,
+                    fr_work,
+                    awork,
+                    br_work,
+                    False,
+                    u,
+                    Nw,
+                    fwork,
+                    idx,
+                    rhs,
+                    lam,
+                )
+                a_stuck = 0.0
+                for d in range(ndof):
+                    a_stuck += observed[d] * awork[d]
+                st_work[:] = stuck
+                dir_work[:] = direction
+                _forces(
+                    mass,
+                    shape,
+                    stiffness,
+                    preload,
+                    mu_k,
+                    mu_stick,
+                    coupling,
+                    wheel_dof,
+                    zt,
+                    dQt,
+                    st_work,
+                    dir_work,
+                    dem_work,
+                    fr_work,
+                    awork,
+                    br_work,
+                    False,
+                    u,
+                    Nw,
+                    fwork,
+                    idx,
+                    rhs,
+                    lam,
+                )
+                a_slip = 0.0
+                for d in range(ndof):
+                    a_slip += observed[d] * awork[d]
+                event_acc = max(event_acc, abs(a_stuck), abs(a_slip))
+                _along(shape, mass, coupling, e, v, work)
+                _along(shape, mass, coupling, e, a, awork)
+                for d in range(ndof):
+                    v[d] = v[d] - work[d] + (1.0 - theta) * dt * awork[d]
+            elif (not stuck0[e]) and (not stuck[e]):
+                v_end = 0.0
+                for d in range(ndof):
+                    v_end += shape[e, d] * v[d]
+                if v_end * direction[e] > 0.0:
+                    continue
+                v_start = bv0[e]
+                theta = 1.0
+                if v_start != v_end:
+                    theta = min(max(v_start / (v_start - v_end), 0.0), 1.0)
+                for d in range(ndof):
+                    zt[d] = z0[d] + theta * (z[d] - z0[d])
+                for w in range(nw):
+                    dQt[w] = dQ0[w] + theta * (dQ[w] - dQ0[w])
+                o0 = 0.0
+                o1 = 0.0
+                for d in range(ndof):
+                    o0 += observed[d] * a0[d]
+                    o1 += observed[d] * a[d]
+                a_slip = o0 + theta * (o1 - o0)
+                _along(shape, mass, coupling, e, v, work)
+                for d in range(ndof):
+                    v[d] = v[d] - work[d]  # momentum kept, b . v = 0
+                stuck[e] = True
+                br_work[:] = False
+                _forces(
+                    mass,
+                    shape,
+                    stiffness,
+                    preload,
+                    mu_k,
+                    mu_stick,
+                    coupling,
+                    wheel_dof,
+                    z,
+                    dQ,
+                    stuck,
+                    direction,
+                    demand,
+                    friction,
+                    a,
+                    br_work,
+                    True,
+                    u,
+                    Nw,
+                    fwork,
+                    idx,
+                    rhs,
+                    lam,
+                )
+                st_work[:] = stuck
+                dir_work[:] = direction
+                _forces(
+                    mass,
+                    shape,
+                    stiffness,
+                    preload,
+                    mu_k,
+                    mu_stick,
+                    coupling,
+                    wheel_dof,
+                    zt,
+                    dQt,
+                    st_work,
+                    dir_work,
+                    dem_work,
+                    fr_work,
+                    awork,
+                    br_work[:0],
+                    False,
+                    u,
+                    Nw,
+                    fwork,
+                    idx,
+                    rhs,
+                    lam,
+                )
+                a_other = 0.0
+                for d in range(ndof):
+                    a_other += observed[d] * awork[d]
+                if br_work[e]:
+                    # the slip reverses at once and has slipped the rest of the step the other way
+                    _along(shape, mass, coupling, e, a, work)
+                    for d in range(ndof):
+                        v[d] = v[d] + (1.0 - theta) * dt * work[d]
+                event_acc = max(event_acc, abs(a_slip), abs(a_other))
+        for e in range(nel):
+            u[e] = 0.0
+            for d in range(ndof):
+                u[e] += shape[e, d] * z[d]
+        commit(buf, i, dQ)
+        finite = True
+        for d in range(ndof):
+            finite = finite and math.isfinite(z[d])
+        for w in range(nw):
+            finite = finite and math.isfinite(dQ[w])
+        if not finite:
+            metrics[M_BAD_STEP] = i
+            return
+        # metrics of the wheel with the flat (metrics.Accumulator.add)
+        Q = Qo[measured] + dQ[measured]
+        acc = 0.0
+        for d in range(ndof):
+            acc += observed[d] * a[d]
+        acc = max(abs(acc), event_acc)
+        xi = imp_speed * (i * dt) / (2.0 * math.pi * imp_radius)
+        whole = math.floor(xi)
+        jj = int(whole) if xi - whole >= imp_xi_minus else int(whole) - 1  # floor(xi - xi-): this step's impact
+        if impact_term < 0:
+            jj = -1
+        if jj != impact:
+            close_impact(metrics, impact, complete, cur_q, cur_a)
+            impact = jj
+            cur_q = Q
+            cur_a = acc
+        cur_q = max(cur_q, Q)
+        cur_a = max(cur_a, acc)
+        q_max = max(q_max, Q)
+        q_min = min(q_min, Q)
+        dq_max = max(dq_max, Q - Qo[measured])
+        if Q == 0.0:
+            loss += 1
+            loss_run += 1
+            if loss_run == 1:
+                loss_count += 1
+            loss_longest = max(loss_longest, loss_run)
+        else:
+            loss_run = 0
+        acc_max = max(acc_max, acc)
+        for e in range(nel):
+            if not stuck[e]:
+                slipped = True
+        transitions += nbroke
+        if keep:
+            for d in range(ndof):
+                sz[i, d] = z[d]
+                sv[i, d] = v[d]
+                sa[i, d] = a[d]
+            for w in range(nw):
+                sq[i, w] = Qo[w] + dQ[w]
+                srail[i, w] = hist[w] + c0[w] * dQ[w]
+                sr[i, w] = r[w]
+            for e in range(nel):
+                sfr[i, e] = friction[e]
+                sst[i, e] = stuck[e]
+    close_impact(metrics, impact, complete, cur_q, cur_a)
+    metrics[M_QMAX] = q_max
+    metrics[M_QMIN] = q_min
+    metrics[M_DQMAX] = dq_max
+    metrics[M_LOSS] = loss
+    metrics[M_ACC] = acc_max
+    metrics[M_SLIPPED] = 1.0 if slipped else 0.0
+    metrics[M_TRANSITIONS] = transitions
+    metrics[M_BAD_STEP] = -1.0
+    metrics[M_LOSS_LONGEST] = loss_longest
+    metrics[M_LOSS_COUNT] = loss_count
+
+
+def any_arguments(system: System, memory: TrackMemory) -> tuple[Any, ...]:
+    """The arrays of ``system`` and ``memory`` in the order :func:`_march` takes them (after n, dt)."""
+    veh, con, inp = system.vehicle, system.contacts, system.inputs
+    if memory.n_wheels != veh.n_wheels:
+        raise ParameterError(f"track memory is for {memory.n_wheels} wheels, the vehicle has {veh.n_wheels}")
+    return (
+        veh.mass, veh.shape, veh.stiffness, veh.preload, veh.mu_kinetic, veh.mu_stick, veh.coupling, veh.wheel_dof,
+        veh.observed, con.static_load, con.hertz, con.stiffness, con.hertz_constant, con.static_deflection,
+        inp.wheel, inp.kind, np.ascontiguousarray(inp.params, dtype=float), inp.impact_term,
+        memory.near, tail_table(memory),
+    )  # fmt: skip
+
+
+def series_blocks(system: System, rows: int) -> tuple[np.ndarray, ...]:
+    """Empty series blocks (:data:`SERIES`), rows x (coordinates, wheels or elements)."""
+    veh = system.vehicle
+    nd, nw, ne = len(veh.dofs), veh.n_wheels, veh.n_elements
+    blocks = [np.zeros((rows, k)) for k in (nd, nd, nd, nw, nw, nw, ne)]
+    return (*blocks, np.zeros((rows, ne), dtype=np.bool_))

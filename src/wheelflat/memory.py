@@ -1,0 +1,168 @@
+"""The track's memory behind a narrow interface: the history at the contacts, the instantaneous compliance,
+and committing the new forces.
+
+The rail displacement under wheel a at step i is the history of the dynamic contact forces of every wheel b
+convolved with the weights of the pair (a, b), plus the instantaneous part ``C0[a, b] dQ_b[i]`` that the
+contact solves implicitly. :class:`TrackMemory` holds the weights as a block: exact near weights
+``near[a, b, j]`` for lags ``0 <= j < n0`` and, beyond them, a sum of damped exponentials (``poles``,
+``residues``) run as a recursion, so that a step costs the same whatever the history (the direct weights are
+the case with no poles). Both solvers see the track only through this: the reference solver convolves the
+near weights directly (:meth:`TrackMemory.history_direct`), the fast solver's loop calls :func:`history`
+and :func:`commit`. A second track model (a periodically supported rail) is another way to fill the block
+and these two functions, not a change of the march.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .params import ParameterError
+
+
+@dataclass(frozen=True, eq=False)
+class TrackMemory:
+    """The track's convolution weights between the wheels, as arrays.
+
+    Attributes
+    ----------
+    near : ``near[a, b, j]``, response under wheel a to wheel b's force j steps ago (ramp weights) [m/N];
+        ``near[:, :, 0]`` is the instantaneous compliance
+    poles : ``poles[a, b, k]``, the factors per step of the exponential tail beyond the near weights [-]
+    residues : ``residues[a, b, k]``, their weights [m/N]
+    """
+
+    near: np.ndarray
+    poles: np.ndarray
+    residues: np.ndarray
+
+    def __post_init__(self) -> None:
+        near = np.ascontiguousarray(self.near, dtype=float)
+        poles = np.ascontiguousarray(self.poles, dtype=np.complex128)
+        residues = np.ascontiguousarray(self.residues, dtype=np.complex128)
+        if near.ndim != 3 or near.shape[0] != near.shape[1] or near.shape[2] < 2:
+            raise ParameterError(f"track memory: near weights of shape {near.shape}, expected (wheels, wheels, >= 2)")
+        if poles.shape != residues.shape or poles.shape[:2] != near.shape[:2]:
+            raise ParameterError(f"track memory: poles {poles.shape} and residues {residues.shape} do not match")
+        c0 = near[:, :, 0]
+        if np.any(c0 - np.diag(np.diag(c0))):
+            raise ParameterError("track memory: an instantaneous compliance between two wheels is not supported yet")
+        for name, a in (("near", near), ("poles", poles), ("residues", residues)):
+            object.__setattr__(self, name, a)
+
+    @classmethod
+    def single(
+        cls, near: np.ndarray, poles: np.ndarray | None = None, residues: np.ndarray | None = None
+    ) -> TrackMemory:
+        """The memory of one wheel from its 1-d weights (and tail)."""
+        none = np.zeros(0, dtype=np.complex128)
+        p = none if poles is None else np.asarray(poles)
+        r = none if residues is None else np.asarray(residues)
+        return cls(np.asarray(near, dtype=float)[None, None, :], p[None, None, :], r[None, None, :])
+
+    @property
+    def n_wheels(self) -> int:
+        return int(self.near.shape[0])
+
+    @property
+    def compliance(self) -> np.ndarray:
+        """Instantaneous compliance of each wheel's contact, ``near[a, a, 0]`` [m/N]."""
+        return np.diag(self.near[:, :, 0]).copy()
+
+    def history_direct(self, dQ: np.ndarray, i: int) -> list[float]:
+        """Rail displacement under each wheel at step i from the forces before it, by direct convolution
+        of the near weights (the reference solver's; the tail is not used) [m].
+
+        Parameters
+        ----------
+        dQ : dynamic contact forces ``dQ[b, j]`` of steps ``j < i`` [N]
+        i : the step
+        """
+        if self.poles.shape[2]:
+            raise ParameterError("track memory: the direct convolution is for weights without an exponential tail")
+        rev = self._reversed()
+        M = rev.shape[2]
+        m = min(i, M)
+        nw = rev.shape[0]
+        out = [0.0] * nw
+        for a in range(nw):
+            for b in range(nw):
+                out[a] += float(np.dot(rev[a, b, M - m :], dQ[b, i - m : i]))
+        return out
+
+    def _reversed(self) -> np.ndarray:
+        """The history weights c_M, ..., c_1 of each pair, oldest first (made once)."""
+        rev = self.__dict__.get("_rev")
+        if rev is None:
+            rev = np.ascontiguousarray(self.near[:, :, :0:-1])
+            object.__setattr__(self, "_rev", rev)
+        return rev
+
+
+def tail_table(memory: TrackMemory) -> np.ndarray:
+    """The exponential tail as one real array ``[a, b, k, (Re pole, Im pole, Re residue, Im residue)]``, the
+    layout :func:`history` reads."""
+    p, r = memory.poles, memory.residues
+    return np.ascontiguousarray(np.stack([p.real, p.imag, r.real, r.imag], axis=-1))
+
+
+@njit(cache=True, nogil=True)
+def history(near: np.ndarray, tail: np.ndarray, buf: np.ndarray, state: np.ndarray, i: int, out: np.ndarray) -> None:
+    """Rail displacement under each wheel at step i from the forces before it, into ``out`` [m]: the tail's
+    recursions advanced by the force that leaves the near window, then the near weights.
+
+    Parameters
+    ----------
+    near : :attr:`TrackMemory.near` [m/N]
+    tail : :func:`tail_table` of the memory
+    buf : ``buf[b]``, wheel b's last n0 forces, written twice by :func:`commit` so that the near sum reads
+        them without wrapping [N]
+    state : the tail's states ``[a, b, k, (Re, Im)]`` [m]
+    i : the step
+    out : the history of each wheel [m]
+    """
+    nw = near.shape[0]
+    n0 = near.shape[2]
+    nk = tail.shape[2]
+    pos = i % n0
+    base = pos + n0
+    for a in range(nw):
+        h = 0.0
+        for b in range(nw):
+            c, x, t, s = near[a, b], buf[b], tail[a, b], state[a, b]
+            old = x[pos]  # dQ_b[i - n0]; x[pos + n0 - j] is dQ_b[i - j] for 1 <= j < n0
+            for k in range(nk):
+                s_re = s[k, 0]
+                s_im = s[k, 1]
+                re = t[k, 0] * s_re - t[k, 1] * s_im + t[k, 2] * old
+                im = t[k, 0] * s_im + t[k, 1] * s_re + t[k, 3] * old
+                s[k, 0] = re
+                s[k, 1] = im
+                h += re
+            # four partial sums: a single running sum makes every add wait for the one before (no SIMD
+            # without fastmath); the order is fixed, so the result is the same on every run
+            h0 = h1 = h2 = h3 = 0.0
+            j = 1
+            while j + 3 < n0:
+                h0 += c[j] * x[base - j]
+                h1 += c[j + 1] * x[base - j - 1]
+                h2 += c[j + 2] * x[base - j - 2]
+                h3 += c[j + 3] * x[base - j - 3]
+                j += 4
+            while j < n0:
+                h0 += c[j] * x[base - j]
+                j += 1
+            h += (h0 + h1) + (h2 + h3)
+        out[a] = h
+
+
+@njit(cache=True, nogil=True)
+def commit(buf: np.ndarray, i: int, dQ: np.ndarray) -> None:
+    """Record the forces dQ [N] of step i in the ring buffers."""
+    n0 = buf.shape[1] // 2
+    pos = i % n0
+    for b in range(buf.shape[0]):
+        buf[b, pos] = dQ[b]
+        buf[b, pos + n0] = dQ[b]

@@ -1,0 +1,162 @@
+"""One case: the vehicle, the track, the contact law, the wheel's input and the speed, checked together once.
+
+``simulate``, the studies, ``reproduce`` and the command line all build a :class:`Scenario` and pass it on;
+:func:`wheelflat.system.compile_system` turns it (with the solver settings) into the arrays a march needs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, fields, replace
+from typing import Any
+
+from .checks import check_case
+from .params import Contact, Flat, ParameterError, Track, Wagon
+
+
+def _expect(name: str, value: object, types: tuple[type, ...], what: str) -> None:
+    """Refuse an argument of the wrong type in one line naming it (not an AttributeError from deep inside)."""
+    if not isinstance(value, types) or (bool not in types and isinstance(value, bool)):
+        raise ParameterError(f"{name} = {value!r} ({type(value).__name__}) is not {what}")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Everything that defines a case, in SI units; checked as a whole on construction
+    (:func:`wheelflat.checks.check_case`: plausible speed, below the track's critical speed, a flat the wheel
+    can have).
+
+    Attributes
+    ----------
+    wagon : the vehicle (the paper's quarter wagon)
+    track : the track
+    contact : the contact law
+    flat : the wheel's flat
+    speed : running speed V [m/s]
+
+    Examples
+    --------
+    >>> from wheelflat.scenario import Scenario
+    >>> case = Scenario.build(wagon="esx-empty", speed_kmh=60)
+    >>> round(case.speed * 3.6), case.wagon.name
+    (60, 'esx-empty')
+    """
+
+    wagon: Wagon
+    track: Track
+    contact: Contact
+    flat: Flat
+    speed: float
+
+    def __post_init__(self) -> None:
+        _expect("wagon", self.wagon, (Wagon,), "a Wagon")
+        _expect("track", self.track, (Track,), "a Track")
+        _expect("contact", self.contact, (Contact,), "a Contact")
+        _expect("flat", self.flat, (Flat,), "a Flat")
+        if isinstance(self.speed, bool) or not isinstance(self.speed, int | float):
+            raise ParameterError(f"speed = {self.speed!r} is not a number (expected m/s)")
+        object.__setattr__(self, "speed", float(self.speed))
+        check_case(self.wagon, self.track, self.contact, self.flat, self.speed)
+
+    @classmethod
+    def build(
+        cls,
+        *,
+        wagon: str | Wagon = "esx-loaded",
+        track: str | Track = "ballasted-concrete",
+        contact: str | Contact = "linear",
+        flat: Flat | None = None,
+        speed: float | str | None = None,
+        speed_kmh: float | None = None,
+    ) -> Scenario:
+        """A scenario from preset names or parameter objects, with the defaults of :func:`wheelflat.simulate`.
+
+        Parameters
+        ----------
+        wagon : preset name (``wheelflat.presets.WAGONS``) or a :class:`Wagon`
+        track : preset name (``wheelflat.presets.TRACKS``) or a :class:`Track`
+        contact : ``"linear"``, ``"hertz"`` or a :class:`Contact`
+        flat : the flat, default ``Flat()``: depth 0.2 mm, length 60 mm
+        speed : V [m/s], or a string with its unit (:func:`running_speed`); default 120 km/h
+        speed_kmh : the speed in km/h instead [km/h]
+        """
+        from . import presets
+
+        V = running_speed(speed, speed_kmh)
+        _expect("wagon", wagon, (str, Wagon), "a preset name or a Wagon")
+        _expect("track", track, (str, Track), "a preset name or a Track")
+        _expect("contact", contact, (str, Contact), "'linear', 'hertz' or a Contact")
+        _expect("flat", flat, (Flat, type(None)), "a Flat")
+        return cls(
+            wagon=presets.wagon(wagon) if isinstance(wagon, str) else wagon,
+            track=presets.track(track) if isinstance(track, str) else track,
+            contact=Contact(law=contact) if isinstance(contact, str) else contact,  # type: ignore[arg-type]
+            flat=Flat() if flat is None else flat,
+            speed=V,
+        )
+
+    def replace(self, **changes: Any) -> Scenario:
+        """A copy with some of the parts changed (checked again); an unknown name is refused."""
+        names = {f.name for f in fields(self)}
+        unknown = set(changes) - names
+        if unknown:
+            raise ParameterError(f"unknown part(s) {sorted(unknown)} of a Scenario; known: {sorted(names)}")
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The canonical form, plain JSON-able data (SI): what makes this case, nothing else."""
+        return {
+            "wagon": self.wagon.to_dict(),
+            "track": self.track.to_dict(),
+            "contact": self.contact.to_dict(),
+            "flat": self.flat.to_dict(),
+            "speed_m_s": self.speed,
+        }
+
+    def digest(self, *extra: Any) -> str:
+        """SHA-256 of the canonical form (and of ``extra`` JSON-able values, e.g. solver settings) [hex]."""
+        doc = json.dumps([self.to_dict(), *extra], sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(doc.encode()).hexdigest()
+
+
+#: a plain number above this is refused as a speed in m/s: 60 m/s is 216 km/h, faster than freight wagons
+#: run, while 60-150 is where speeds in km/h lie; a speed with its unit is taken as it says [m/s]
+UNTAGGED_SPEED_LIMIT = 60.0
+_SPEED_UNITS = {"m/s": 1.0, "km/h": 1 / 3.6}
+
+
+def running_speed(speed: float | str | None = None, speed_kmh: float | None = None) -> float:
+    """The running speed [m/s] from ``speed`` (m/s, or a string with its unit: ``"100 km/h"``, ``"27.8 m/s"``)
+    or ``speed_kmh`` [km/h]; default 120 km/h.
+
+    A plain number above :data:`UNTAGGED_SPEED_LIMIT` (60 m/s = 216 km/h) is refused: such a number is
+    far more likely a speed in km/h than a freight wagon at over 216 km/h. Say the unit to mean m/s.
+    """
+    if speed_kmh is not None:
+        if speed is not None:
+            raise ParameterError(f"speed = {speed!r} and speed_kmh = {speed_kmh!r}: give one of them")
+        if isinstance(speed_kmh, bool) or not isinstance(speed_kmh, int | float):
+            raise ParameterError(f"speed_kmh = {speed_kmh!r} is not a number (expected km/h)")
+        return float(speed_kmh) / 3.6
+    if speed is None:
+        return 120.0 / 3.6
+    if isinstance(speed, str):
+        number, _, unit = speed.strip().partition(" ")
+        factor = _SPEED_UNITS.get(unit.strip().replace(" ", ""))
+        try:
+            value = float(number)
+        except ValueError:
+            value = None
+        if factor is None or value is None:
+            raise ParameterError(f"speed = {speed!r}: give a number [m/s] or a string like '100 km/h' or '27.8 m/s'")
+        return value * factor
+    if isinstance(speed, bool) or not isinstance(speed, int | float):
+        raise ParameterError(f"speed = {speed!r} is not a number (expected m/s)")
+    if speed > UNTAGGED_SPEED_LIMIT:
+        raise ParameterError(
+            f"speed = {speed:g} m/s is {speed * 3.6:g} km/h; did you give km/h? The API takes m/s, and a plain "
+            f"number above {UNTAGGED_SPEED_LIMIT:g} m/s ({UNTAGGED_SPEED_LIMIT * 3.6:g} km/h) is refused: pass "
+            f"speed_kmh={speed:g} for {speed:g} km/h, or speed='{speed:g} m/s' if you mean m/s"
+        )
+    return float(speed)

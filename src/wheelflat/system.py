@@ -1,0 +1,206 @@
+"""The compile step: a scenario and the solver settings -> the plain arrays that a time march needs.
+
+Everything derived from the parameters is derived here, once: the vehicle's matrices and its table of
+friction elements (:mod:`wheelflat.vehicle`), each wheel's contact constants (Qo, kH, CH, delta_o), each
+wheel's inputs, the number of steps and the flat's passages, and the track memory (:mod:`wheelflat.memory`).
+Both solvers march over a :class:`System` and nothing else, so the number of wheels, friction elements and
+kernels is data.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .checks import check_memory, check_settings
+from .contact import linear_stiffness, static_deflection
+from .flat import flat_excitation
+from .memory import TrackMemory
+from .metrics import Passages
+from .params import ParameterError, SolverSettings, Wagon
+from .scenario import Scenario
+from .vehicle import Vehicle, quarter_wagon
+
+#: input kinds of :attr:`Inputs.kind` (the fast solver's loop evaluates each kind, see fast._input)
+COSINE_FLAT = 0
+#: columns of :attr:`Inputs.params` for a cosine flat
+P_SPEED, P_RADIUS, P_DEPTH, P_HALF, P_XI_MINUS, P_XI_PLUS = range(6)
+N_INPUT_PARAMS = 6
+
+
+@dataclass(frozen=True, eq=False)
+class Contacts:
+    """Each wheel's contact law and constants (Eqs. 8-11).
+
+    Attributes
+    ----------
+    static_load : Qo [N]
+    hertz : True for ``Q = CH delta^1.5``, False for the linearised law
+    stiffness : kH of the linearised law, Eq. (9) or the override [N/m]
+    hertz_constant : CH [N/m^1.5]
+    static_deflection : delta_o: Qo / kH (linear) or (Qo / CH)^(2/3) (Hertz, Eq. 10) [m]
+    """
+
+    static_load: np.ndarray
+    hertz: np.ndarray
+    stiffness: np.ndarray
+    hertz_constant: np.ndarray
+    static_deflection: np.ndarray
+
+    @property
+    def tangent_stiffness(self) -> np.ndarray:
+        """dQ/d(delta) at the static load: kH (linear), 1.5 Qo / delta_o (Hertz) [N/m]."""
+        return np.where(self.hertz, 1.5 * self.static_load / self.static_deflection, self.stiffness)
+
+
+@dataclass(frozen=True, eq=False)
+class Inputs:
+    """The wheel/rail displacement inputs r of each wheel, as a table of terms that add.
+
+    Attributes
+    ----------
+    wheel : the wheel each term acts on
+    kind : what the term is (:data:`COSINE_FLAT`: the paper's flat met once a revolution, Eqs. 12-15)
+    params : its numbers, one row per term (for a cosine flat: V [m/s], R [m], e [m], l [m], xi-, xi+ [rev])
+    impact_term : the term whose passages define the impacts of the metrics (-1: none)
+    """
+
+    wheel: np.ndarray
+    kind: np.ndarray
+    params: np.ndarray
+    impact_term: int
+
+    def samples(self, t: np.ndarray, n_wheels: int) -> np.ndarray:
+        """r of each wheel at the times t [s] -> array (wheels, times) [m] (the reference solver's)."""
+        from .params import Flat
+
+        r = np.zeros((n_wheels, t.size))
+        for w, kind, p in zip(self.wheel, self.kind, self.params, strict=True):
+            if kind != COSINE_FLAT:  # pragma: no cover - every kind built here is handled
+                raise ParameterError(f"input kind {kind} is not known to the reference solver")
+            flat = Flat(depth=p[P_DEPTH], length=2 * p[P_HALF])
+            r[w] += flat_excitation(t, p[P_SPEED], p[P_RADIUS], flat)  # Eqs. (13)-(15)
+        return r
+
+
+@dataclass(frozen=True, eq=False)
+class System:
+    """A compiled case: what a march needs, as arrays (SI).
+
+    Attributes
+    ----------
+    scenario, settings : what it was compiled from
+    vehicle : bodies, suspension elements, wheels
+    contacts : each wheel's contact constants
+    inputs : each wheel's inputs
+    steps : time steps in the window, N (the series have N + 1 points, t = 0 ... N dt) [-]
+    passages : the flat's passages in the window (the impacts of the metrics)
+    """
+
+    scenario: Scenario
+    settings: SolverSettings
+    vehicle: Vehicle
+    contacts: Contacts
+    inputs: Inputs
+    steps: int
+    passages: Passages
+
+    @property
+    def dt(self) -> float:
+        return self.settings.dt
+
+    @property
+    def speed(self) -> float:
+        return self.scenario.speed
+
+    @property
+    def contact_stiffness(self) -> float:
+        """kH of the first wheel, the value the metrics report [N/m]."""
+        return float(self.contacts.stiffness[0])
+
+    def revolution(self, i: int) -> float:
+        """The wheel's revolutions xi = V t / (2 pi R) at step i (Eq. 14) [rev]."""
+        return self.speed * (i * self.dt) / (2.0 * math.pi * self.scenario.wagon.wheel_radius)
+
+
+def window_steps(wagon: Wagon, speed: float, settings: SolverSettings) -> int:
+    """Number of time steps in the window of ``settings.revolutions`` revolutions [-]."""
+    duration = settings.revolutions * 2 * math.pi * wagon.wheel_radius / speed
+    return int(math.ceil(duration / settings.dt - 1e-9))
+
+
+def contact_constants(scenario: Scenario, n_wheels: int) -> Contacts:
+    """The contact constants of every wheel (all of one law here), Eqs. (9)-(10)."""
+    c = scenario.contact
+    Qo = scenario.wagon.static_load
+    kH = linear_stiffness(Qo, c)  # Eq. (9), or the override
+    hertz = c.law == "hertz"
+    delta_o = static_deflection(Qo, c.hertz_constant) if hertz else Qo / kH  # Eq. (10) / Eq. (9)
+
+    def each(x: float | bool, dtype: type = float) -> np.ndarray:
+        return np.full(n_wheels, x, dtype=dtype)
+
+    return Contacts(each(Qo), each(hertz, np.bool_), each(kH), each(c.hertz_constant), each(delta_o))
+
+
+def wheel_inputs(scenario: Scenario) -> Inputs:
+    """The paper's flat on wheel 0, centred at half a revolution (Eqs. 12-15)."""
+    R, half = scenario.wagon.wheel_radius, 0.5 * scenario.flat.length
+    xi_minus = 0.5 * (1.0 - half / (math.pi * R))  # Eq. (14)
+    xi_plus = 0.5 * (1.0 + half / (math.pi * R))  # Eq. (15)
+    params = np.array([[scenario.speed, R, scenario.flat.depth, half, xi_minus, xi_plus]])
+    return Inputs(np.array([0]), np.array([COSINE_FLAT]), params, impact_term=0)
+
+
+def compile_system(scenario: Scenario, settings: SolverSettings) -> System:
+    """Check the settings against the case and build its :class:`System`."""
+    w = scenario.wagon
+    vehicle = quarter_wagon(w)
+    contacts = contact_constants(scenario, vehicle.n_wheels)
+    check_settings(w, scenario.flat, scenario.speed, settings, float(contacts.tangent_stiffness.max()))
+    return System(
+        scenario=scenario,
+        settings=settings,
+        vehicle=vehicle,
+        contacts=contacts,
+        inputs=wheel_inputs(scenario),
+        steps=window_steps(w, scenario.speed, settings),
+        passages=Passages.of(w.wheel_radius, scenario.flat.length, settings.revolutions),
+    )
+
+
+def direct_memory(system: System, weights: np.ndarray, static_compliance: float) -> TrackMemory:
+    """The reference solver's track memory: the direct weights over ``solver.memory``, whose cut-off is
+    warned about (:func:`wheelflat.checks.check_memory`)."""
+    check_memory(static_compliance, system.scenario.track, system.speed)
+    return TrackMemory.single(weights)
+
+
+def named_series(system: System, raw: dict[str, Any]) -> dict[str, Any]:
+    """The raw series of a march (blocks by coordinate, wheel, element) under their result names.
+
+    The coordinates keep their names (``zc``, ``zw``) with ``v`` and ``a`` for their velocities and
+    accelerations (``vc``, ``ac``); per wheel ``Q, dQ, rail, r`` and per element ``friction, elastic, stuck``,
+    with ``_1, _2, ...`` after the name where there are several.
+    """
+    veh = system.vehicle
+    out: dict[str, Any] = {"t": raw["t"]}
+
+    def name(base: str, k: int, count: int) -> str:
+        return base if count == 1 else f"{base}_{k + 1}"
+
+    for w in range(veh.n_wheels):
+        for key in ("Q", "dQ", "rail", "r"):
+            out[name(key, w, veh.n_wheels)] = raw[key][w]
+    for d, dof in enumerate(veh.dofs):
+        out[dof], out["v" + dof[1:]], out["a" + dof[1:]] = raw["z"][d], raw["v"][d], raw["a"][d]
+    for e in range(veh.n_elements):
+        out[name("friction", e, veh.n_elements)] = raw["friction"][e]
+        out[name("elastic", e, veh.n_elements)] = veh.stiffness[e] * (veh.shape[e] @ raw["z"])
+        out[name("stuck", e, veh.n_elements)] = raw["stuck"][e]
+    if "metrics" in raw:
+        out["metrics"] = raw["metrics"]
+    return out

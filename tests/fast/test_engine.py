@@ -1,0 +1,118 @@
+"""The one engine: the compiled loops for any layout against the reference step, and several wheels as data.
+
+Truths: the reference solver (:mod:`wheelflat.solver` over :mod:`wheelflat.vehicle`), and the limiting
+case of two wagons that share nothing (no body, no element, no track memory between them), which must each
+move exactly as they do alone.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import fields
+
+import numpy as np
+import pytest
+
+from wheelflat import presets
+from wheelflat.fast import march_fast
+from wheelflat.memory import TrackMemory
+from wheelflat.params import Contact, Flat, SolverSettings
+from wheelflat.scenario import Scenario
+from wheelflat.solver import march_reference, track_green_function
+from wheelflat.system import Contacts, Inputs, System, compile_system
+from wheelflat.vehicle import Vehicle
+
+#: series of the same arithmetic in two copies (Python, numba) agree to rounding: 1e-12 of each series'
+#: scale leaves three orders of magnitude above the 1e-15 they differ by
+SAME_ARITHMETIC = 1e-12
+SERIES = ("z", "v", "a", "Q", "rail", "friction")
+
+S = SolverSettings(revolutions=0.6, memory=0.02)
+
+
+def _case(wagon: str, depth_mm: float, law: str, speed_kmh: float) -> System:
+    scenario = Scenario(presets.wagon(wagon), presets.track("ballasted-concrete"), Contact(law=law),
+                        Flat(depth=depth_mm * 1e-3), speed_kmh / 3.6)  # fmt: skip
+    return compile_system(scenario, S)
+
+
+def _direct(system: System) -> TrackMemory:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # 0.02 s of memory is short for the static compliance: the same for all
+        G = track_green_function(system.scenario.track, system.speed, S)
+    return TrackMemory.single(G.weights)
+
+
+def _close(a: dict, b: dict, rows_a: slice = slice(None), rows_b: slice = slice(None)) -> None:
+    for name in SERIES:
+        x, y = a[name][rows_a], b[name][rows_b]
+        scale = np.max(np.abs(x)) or 1.0
+        assert np.max(np.abs(x - y)) <= SAME_ARITHMETIC * scale, name
+    assert np.array_equal(a["stuck"][rows_a], b["stuck"][rows_b])
+
+
+@pytest.mark.parametrize("law", ["linear", "hertz"])
+@pytest.mark.parametrize("wagon, speed_kmh, depth_mm", [("esx-loaded", 20.0, 0.2), ("esx-empty", 60.0, 0.6)])
+def test_the_array_loop_is_the_reference_step(law, wagon, speed_kmh, depth_mm):
+    # the loop that runs any layout (fast_any), made to run the quarter wagon, against the reference with the
+    # same track memory; loaded at 20 km/h the suspension sticks, empty at 60 km/h it slips and the wheel
+    # leaves the rail (both stick/slip events and the reversal are exercised)
+    system = _case(wagon, depth_mm, law, speed_kmh)
+    memory = _direct(system)
+    ref = march_reference(system, memory)
+    fast = march_fast(system, memory, any_layout=True)
+    quarter = march_fast(system, memory)
+    assert bool(np.any(~ref["stuck"])) == (wagon == "esx-empty")
+    _close(ref, fast)
+    _close(quarter, fast)
+    for key in ("stick_to_slip_transitions", "contact_loss_count", "flat_passages"):
+        assert fast["metrics"][key] == ref["metrics"][key], key
+    assert fast["metrics"]["contact_force_max_N"] == pytest.approx(ref["metrics"]["contact_force_max_N"], rel=1e-12)
+
+
+def _side_by_side(a: System, b: System) -> System:
+    """Two wagons as one vehicle of four bodies, two elements and two wheels that share nothing."""
+    va, vb = a.vehicle, b.vehicle
+    na = len(va.dofs)
+    shape = np.zeros((va.n_elements + vb.n_elements, na + len(vb.dofs)))
+    shape[: va.n_elements, :na], shape[va.n_elements :, na:] = va.shape, vb.shape
+    vehicle = Vehicle(
+        dofs=(*va.dofs, *(d + "2" for d in vb.dofs)), mass=np.r_[va.mass, vb.mass], shape=shape,
+        stiffness=np.r_[va.stiffness, vb.stiffness], preload=np.r_[va.preload, vb.preload],
+        mu_kinetic=np.r_[va.mu_kinetic, vb.mu_kinetic], mu_stick=np.r_[va.mu_stick, vb.mu_stick],
+        wheel_dof=np.r_[va.wheel_dof, vb.wheel_dof + na], observed=np.r_[va.observed, 0.0 * vb.observed],
+    )  # fmt: skip
+    contacts = Contacts(*(np.r_[getattr(a.contacts, f.name), getattr(b.contacts, f.name)] for f in fields(Contacts)))
+    inputs = Inputs(wheel=np.array([0, 1]), kind=np.r_[a.inputs.kind, b.inputs.kind],
+                    params=np.vstack([a.inputs.params, b.inputs.params]), impact_term=0)  # fmt: skip
+    return System(a.scenario, a.settings, vehicle, contacts, inputs, a.steps, a.passages)
+
+
+@pytest.mark.parametrize("law", ["linear", "hertz"])
+def test_two_wagons_that_share_nothing_move_as_each_does_alone(law):
+    # the number of wheels, elements and kernels is data: a system of two uncoupled wagons (the loaded one
+    # with a 0.2 mm flat, the empty one with 0.6 mm, slipping and leaving the rail), with a block-diagonal
+    # track memory, run by the reference and by the array loop, gives each wagon's single run to rounding
+    # (stick -> slip transitions are counted over both wagons' elements)
+    a, b = _case("esx-loaded", 0.2, law, 60.0), _case("esx-empty", 0.6, law, 60.0)
+    assert a.steps == b.steps
+    ma = _direct(a)
+    block = np.zeros((2, 2, ma.near.shape[2]))
+    block[0, 0] = block[1, 1] = ma.near[0, 0]
+    both = _side_by_side(a, b)
+    memory = TrackMemory(block, np.zeros((2, 2, 0)), np.zeros((2, 2, 0)))
+    alone_a, alone_b = march_reference(a, ma), march_reference(b, ma)
+    assert not bool(np.all(alone_b["stuck"]))
+    for run in (march_reference(both, memory), march_fast(both, memory)):
+        _close(
+            {k: run[k][:2] if k in ("z", "v", "a") else run[k][:1] for k in (*SERIES, "stuck")}, alone_a
+        )  # fmt: skip
+        _close(
+            {k: run[k][2:] if k in ("z", "v", "a") else run[k][1:] for k in (*SERIES, "stuck")}, alone_b
+        )  # fmt: skip
+        # the metrics report the wheel with the flat that defines the impacts (wheel 1, the loaded wagon's)
+        assert run["metrics"]["contact_force_max_N"] == pytest.approx(
+            alone_a["metrics"]["contact_force_max_N"], rel=SAME_ARITHMETIC
+        )
+        transitions = [m["metrics"]["stick_to_slip_transitions"] for m in (alone_a, alone_b)]
+        assert run["metrics"]["stick_to_slip_transitions"] == sum(transitions)

@@ -66,7 +66,8 @@ def warm_up() -> None:
     with a one-step march on a small case; workers forked afterwards inherit the machine code."""
     from . import presets
 
-    scenario = Scenario(presets.wagon("esx-loaded"), presets.track("ballasted-concrete"), Contact(), Flat(), 10.0)
+    # a flat of no depth: a window without a passage of it is no reason for a warning
+    scenario = Scenario(presets.wagon("esx-loaded"), presets.track("ballasted-concrete"), Contact(), Flat(0.0), 10.0)
     system = compile_system(scenario, SolverSettings(revolutions=0.05))
     memory = TrackMemory.single(np.full(2, 1e-9), np.zeros(1, complex), np.zeros(1, complex))
     loop, args = _loop(system, memory)

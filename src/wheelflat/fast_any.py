@@ -3,7 +3,7 @@
 :func:`march_any` does the arithmetic of :func:`wheelflat.vehicle.step` over the compiled arrays of a
 :class:`wheelflat.system.System` (the number of wheels, friction elements and kernels is data). The quarter
 wagon runs on :mod:`wheelflat.fast_quarter`, the same step with its state in scalars, which numba keeps in
-registers (state in small arrays runs at a half to a third of its speed); tests hold both to the reference.
+registers; tests hold both to the reference.
 """
 
 from __future__ import annotations
@@ -48,14 +48,15 @@ def _solve_stuck(coupling: np.ndarray, idx: np.ndarray, ns: int, rhs: np.ndarray
 
 @njit(cache=True, nogil=True)
 def _forces(
-    mass: np.ndarray, shape: np.ndarray, stiffness: np.ndarray, preload: np.ndarray, mu_k: np.ndarray,
-    mu_stick: np.ndarray, coupling: np.ndarray, wheel_dof: np.ndarray,
-    z: np.ndarray, dQ: np.ndarray, stuck: np.ndarray, direction: np.ndarray, demand: np.ndarray,
-    friction: np.ndarray, a: np.ndarray, broke: np.ndarray, check: bool,
-    u: np.ndarray, N: np.ndarray, f: np.ndarray, idx: np.ndarray, rhs: np.ndarray, lam: np.ndarray,
+    veh: tuple, z: np.ndarray, dQ: np.ndarray, stuck: np.ndarray, direction: np.ndarray, demand: np.ndarray,
+    friction: np.ndarray, a: np.ndarray, broke: np.ndarray, check: bool, work: tuple,
 ) -> int:  # fmt: skip
     """vehicle.forces over arrays: friction forces and accelerations for z, dQ and the stuck set; with
-    ``check``, locked elements over their limit break loose (marked in ``broke``; their number returned)."""
+    ``check``, locked elements over their limit break loose (marked in ``broke``; their number returned).
+    ``veh`` is (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof), ``work`` the work
+    arrays (u, N, f, idx, rhs, lam)."""
+    mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof = veh
+    u, N, f, idx, rhs, lam = work
     nel, ndof = shape.shape
     nb = 0
     ns = 0
@@ -113,6 +114,23 @@ def _forces(
     for d in range(ndof):
         a[d] = f[d] / mass[d]  # Eq. (3)
     return nb
+
+
+@njit(cache=True, nogil=True)
+def _observed_at(
+    veh: tuple, observed: np.ndarray, z: np.ndarray, dQ: np.ndarray, stuck: np.ndarray, direction: np.ndarray,
+    scratch: tuple, work: tuple,
+) -> float:  # fmt: skip
+    """vehicle.observed_acceleration: the observed acceleration at (z, dQ) with this stuck set and these
+    directions, on copies in ``scratch`` (stuck, direction, demand, friction, a, broke)."""
+    st, dr, dem, fr, acc, br = scratch
+    st[:] = stuck
+    dr[:] = direction
+    _forces(veh, z, dQ, st, dr, dem, fr, acc, br, False, work)
+    out = 0.0
+    for d in range(observed.size):
+        out += observed[d] * acc[d]
+    return out
 
 
 @njit(cache=True, nogil=True)
@@ -183,6 +201,10 @@ def march_any(
     c0 = np.zeros(nw)
     for w in range(nw):
         c0[w] = near[w, w, 0]
+    veh = (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof)
+    work_arrays = (u, Nw, fwork, idx, rhs, lam)
+    sbroke = np.zeros(nel, dtype=np.bool_)
+    scratch = (st_work, dir_work, dem_work, fr_work, awork, sbroke)
     measured = in_wheel[impact_term] if impact_term >= 0 else 0
     imp_speed = in_par[impact_term, P_SPEED] if impact_term >= 0 else 0.0
     imp_radius = in_par[impact_term, P_RADIUS] if impact_term >= 0 else 1.0
@@ -319,66 +341,8 @@ def march_any(
                     zt[d] = z0[d] + theta * (z[d] - z0[d])
                 for w in range(nw):
                     dQt[w] = dQ0[w] + theta * (dQ[w] - dQ0[w])
-                st_work[:] = stuck0
-                dir_work[:] = dir0
-                _forces(
-                    mass,
-                    shape,
-                    stiffness,
-                    preload,
-                    mu_k,
-                    mu_stick,
-                    coupling,
-                    wheel_dof,
-                    zt,
-                    dQt,
-                    st_work,
-                    dir_work,
-                    dem_work,
-                    fr_work,
-                    awork,
-                    br_work,
-                    False,
-                    u,
-                    Nw,
-                    fwork,
-                    idx,
-                    rhs,
-                    lam,
-                )
-                a_stuck = 0.0
-                for d in range(ndof):
-                    a_stuck += observed[d] * awork[d]
-                st_work[:] = stuck
-                dir_work[:] = direction
-                _forces(
-                    mass,
-                    shape,
-                    stiffness,
-                    preload,
-                    mu_k,
-                    mu_stick,
-                    coupling,
-                    wheel_dof,
-                    zt,
-                    dQt,
-                    st_work,
-                    dir_work,
-                    dem_work,
-                    fr_work,
-                    awork,
-                    br_work,
-                    False,
-                    u,
-                    Nw,
-                    fwork,
-                    idx,
-                    rhs,
-                    lam,
-                )
-                a_slip = 0.0
-                for d in range(ndof):
-                    a_slip += observed[d] * awork[d]
+                a_stuck = _observed_at(veh, observed, zt, dQt, stuck0, dir0, scratch, work_arrays)
+                a_slip = _observed_at(veh, observed, zt, dQt, stuck, direction, scratch, work_arrays)
                 event_acc = max(event_acc, abs(a_stuck), abs(a_slip))
                 _along(shape, mass, coupling, e, v, work)
                 _along(shape, mass, coupling, e, a, awork)
@@ -409,61 +373,8 @@ def march_any(
                     v[d] = v[d] - work[d]  # momentum kept, b . v = 0
                 stuck[e] = True
                 br_work[:] = False
-                _forces(
-                    mass,
-                    shape,
-                    stiffness,
-                    preload,
-                    mu_k,
-                    mu_stick,
-                    coupling,
-                    wheel_dof,
-                    z,
-                    dQ,
-                    stuck,
-                    direction,
-                    demand,
-                    friction,
-                    a,
-                    br_work,
-                    True,
-                    u,
-                    Nw,
-                    fwork,
-                    idx,
-                    rhs,
-                    lam,
-                )
-                st_work[:] = stuck
-                dir_work[:] = direction
-                _forces(
-                    mass,
-                    shape,
-                    stiffness,
-                    preload,
-                    mu_k,
-                    mu_stick,
-                    coupling,
-                    wheel_dof,
-                    zt,
-                    dQt,
-                    st_work,
-                    dir_work,
-                    dem_work,
-                    fr_work,
-                    awork,
-                    br_work[:0],
-                    False,
-                    u,
-                    Nw,
-                    fwork,
-                    idx,
-                    rhs,
-                    lam,
-                )
-                a_other = 0.0
-                for d in range(ndof):
-                    a_other += observed[d] * awork[d]
+                _forces(veh, z, dQ, stuck, direction, demand, friction, a, br_work, True, work_arrays)
+                a_other = _observed_at(veh, observed, zt, dQt, stuck, direction, scratch, work_arrays)
                 if br_work[e]:
                     # the slip reverses at once and has slipped the rest of the step the other way
                     _along(shape, mass, coupling, e, a, work)

@@ -3,8 +3,9 @@ scalars.
 
 The layout of :func:`wheelflat.vehicle.quarter_wagon` (two bodies, one suspension element, one wheel and
 its flat) is the case that studies run by the thousand; with its state in scalars numba keeps it in
-registers, 2-3 times as fast as the same step over arrays (:mod:`wheelflat.fast_any`, which runs every
-other layout). :func:`is_quarter` says whether a compiled system has this layout; :func:`quarter_arguments`
+registers, where the same step over arrays (:mod:`wheelflat.fast_any`, which runs every other layout) goes
+through memory for every quantity and numba counts references to every array it passes (the README's speed
+table has the ratio). :func:`is_quarter` says whether a compiled system has this layout; :func:`quarter_arguments`
 reads its numbers from the compiled arrays. Tests hold it to the reference step and to the array loop.
 """
 

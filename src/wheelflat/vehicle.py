@@ -244,7 +244,10 @@ def forces(veh: Vehicle, s: VehicleState, check: bool = True) -> list[int]:
                 f[d] += b[d] * coef
         for w in range(len(p.wheel_dof)):
             f[p.wheel_dof[w]] -= s.dQ[w]
-        S = [e for e in range(m) if s.stuck[e]]
+        S = []  # the stuck set (a loop: a comprehension costs more at these sizes)
+        for e in range(m):
+            if s.stuck[e]:
+                S.append(e)
         # the constraint forces of the stuck set: G_SS lambda = -B_S M^-1 f
         f_m = [0.0] * n
         for d in range(n):

@@ -24,22 +24,26 @@ _EXPORTS = {
     "Track": "params",
     "Wagon": "params",
     "Result": "results",
+    "Scenario": "scenario",
     "simulate": "api",
+    "simulate_scenario": "api",
 }
 #: submodules that the documentation uses as ``wheelflat.NAME.function(...)``
 _SUBMODULES = ("presets", "metrics", "registry")
 
 if TYPE_CHECKING:
     from . import metrics, presets, registry
-    from .api import simulate
+    from .api import simulate, simulate_scenario
     from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
     from .results import Result
+    from .scenario import Scenario
 
 __all__ = [
     "Contact",
     "Flat",
     "ParameterError",
     "Result",
+    "Scenario",
     "SolverSettings",
     "Track",
     "Wagon",
@@ -48,6 +52,7 @@ __all__ = [
     "presets",
     "registry",
     "simulate",
+    "simulate_scenario",
 ]
 
 

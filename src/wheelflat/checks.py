@@ -9,10 +9,14 @@ from __future__ import annotations
 import math
 import os
 import warnings
+from typing import TYPE_CHECKING
 
 from .flat import passage_time
 from .params import Contact, Flat, ParameterError, SolverSettings, Track, Wagon
 from .track import critical_speed, receptance
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .metrics import Passages
 
 #: fewest time steps per period of the wheel on the contact spring, 2 pi sqrt(Mw / k_contact)
 STEPS_PER_CONTACT_PERIOD = 100
@@ -127,13 +131,15 @@ def check_case(wagon: Wagon, track: Track, contact: Contact, flat: Flat, speed: 
         )
 
 
-def check_settings(wagon: Wagon, flat: Flat, speed: float, settings: SolverSettings, kH: float) -> None:
+def check_settings(
+    wagon: Wagon, flat: Flat, speed: float, settings: SolverSettings, kH: float, passages: Passages
+) -> None:
     """Refuse solver settings too coarse for the case; raise :class:`ParameterError`.
 
     * time step: at least ``STEPS_PER_CONTACT_PERIOD`` steps per contact period (with the contact's tangent
       stiffness ``kH`` [N/m] at the static load: the linear law's kH, 1.5 Qo / delta_o for Hertz's) and
       ``STEPS_PER_FLAT_PASSAGE`` steps per passage of the flat;
-    * window: one that holds no complete passage of the flat is warned about.
+    * window: one that holds no complete passage of the flat (``passages``, of this window) is warned about.
     """
     period = 2 * math.pi * math.sqrt(wagon.wheel_mass / kH)
     dt_max = period / STEPS_PER_CONTACT_PERIOD
@@ -145,9 +151,6 @@ def check_settings(wagon: Wagon, flat: Flat, speed: float, settings: SolverSetti
             f"({STEPS_PER_CONTACT_PERIOD} steps per {period * 1e3:.2f} ms contact period) and flat passage "
             f"({STEPS_PER_FLAT_PASSAGE} steps per {passage_time(speed, flat) * 1e3:.2f} ms)"
         )
-    from .metrics import Passages
-
-    passages = Passages.of(wagon.wheel_radius, flat.length, settings.revolutions)
     if flat.depth > 0 and passages.complete == 0:
         warnings.warn(
             f"solver.revolutions = {settings.revolutions:g} rev holds no complete passage of the flat (the first ends "

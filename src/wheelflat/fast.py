@@ -37,7 +37,7 @@ from ._loop import (
     N_METRICS,
 )
 from .checks import check_series_memory
-from .fast_any import any_arguments, march_any, series_blocks
+from .fast_any import SERIES, any_arguments, march_any, series_blocks
 from .fast_quarter import is_quarter, march_quarter, quarter_arguments
 from .kernel import TrackKernel, track_kernel
 from .memory import TrackMemory
@@ -48,14 +48,11 @@ from .system import System, compile_system, named_series
 
 #: a march of more steps than this runs in a thread that Ctrl-C can stop (a compiled loop holds off signals)
 THREAD_STEPS = 2_000_000
-#: the series blocks, in the order of the ``series`` tuple: per coordinate, per wheel, per element
-SERIES = ("z", "v", "a", "Q", "rail", "r", "friction", "stuck")
 
 
 def _loop(system: System, memory: TrackMemory, any_layout: bool = False) -> tuple[Any, tuple[Any, ...]]:
     """The compiled loop for this system's layout and its arguments (after n, dt)."""
-    if memory.n_wheels != system.vehicle.n_wheels:
-        raise ParameterError(f"track memory is for {memory.n_wheels} wheels, the vehicle has {system.vehicle.n_wheels}")
+    memory.check_wheels(system.vehicle.n_wheels)
     if is_quarter(system) and not any_layout:
         return march_quarter, quarter_arguments(system, memory)
     return march_any, any_arguments(system, memory)
@@ -155,14 +152,8 @@ def solve_fast(
     kernel : a precomputed :class:`TrackKernel` for (track, speed, dt), else from the cache
     keep_series : False keeps only the metrics (no arrays of the window's length)
     """
-    return run_fast(Scenario(wagon, track, contact, flat, speed), settings, kernel, keep_series)
-
-
-def run_fast(
-    scenario: Scenario, settings: SolverSettings, kernel: TrackKernel | None = None, keep_series: bool = True
-) -> dict[str, Any]:
-    """:func:`solve_fast` for a built :class:`Scenario`."""
-    return solve_system(compile_system(scenario, settings), kernel, keep_series)
+    system = compile_system(Scenario(wagon, track, contact, flat, speed), settings)
+    return solve_system(system, kernel, keep_series)
 
 
 def solve_system(system: System, kernel: TrackKernel | None = None, keep_series: bool = True) -> dict[str, Any]:

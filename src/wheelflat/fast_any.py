@@ -32,7 +32,6 @@ from ._loop import (
 )
 from .contact import solve_contact
 from .memory import TrackMemory, commit, history, tail_table
-from .params import ParameterError
 from .system import COSINE_FLAT, P_DEPTH, P_HALF, P_RADIUS, P_SPEED, P_XI_MINUS, P_XI_PLUS, System
 
 
@@ -456,14 +455,16 @@ def march_any(
 def any_arguments(system: System, memory: TrackMemory) -> tuple[Any, ...]:
     """The arrays of ``system`` and ``memory`` in the order :func:`_march` takes them (after n, dt)."""
     veh, con, inp = system.vehicle, system.contacts, system.inputs
-    if memory.n_wheels != veh.n_wheels:
-        raise ParameterError(f"track memory is for {memory.n_wheels} wheels, the vehicle has {veh.n_wheels}")
     return (
         veh.mass, veh.shape, veh.stiffness, veh.preload, veh.mu_kinetic, veh.mu_stick, veh.coupling, veh.wheel_dof,
         veh.observed, con.static_load, con.hertz, con.stiffness, con.hertz_constant, con.static_deflection,
         inp.wheel, inp.kind, np.ascontiguousarray(inp.params, dtype=float), inp.impact_term,
         memory.near, tail_table(memory),
     )  # fmt: skip
+
+
+#: the series blocks, in the order of the ``series`` tuple: per coordinate, per wheel, per element
+SERIES = ("z", "v", "a", "Q", "rail", "r", "friction", "stuck")
 
 
 def series_blocks(system: System, rows: int) -> tuple[np.ndarray, ...]:

@@ -14,6 +14,7 @@ and these two functions, not a change of the march.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,6 +67,11 @@ class TrackMemory:
     def n_wheels(self) -> int:
         return int(self.near.shape[0])
 
+    def check_wheels(self, n_wheels: int) -> None:
+        """Refuse a memory made for another number of wheels than the vehicle has."""
+        if self.n_wheels != n_wheels:
+            raise ParameterError(f"track memory is for {self.n_wheels} wheels, the vehicle has {n_wheels}")
+
     @property
     def compliance(self) -> np.ndarray:
         """Instantaneous compliance of each wheel's contact, ``near[a, a, 0]`` [m/N]."""
@@ -82,7 +88,7 @@ class TrackMemory:
         """
         if self.poles.shape[2]:
             raise ParameterError("track memory: the direct convolution is for weights without an exponential tail")
-        rev = self._reversed()
+        rev = self._reversed
         M = rev.shape[2]
         m = min(i, M)
         nw = rev.shape[0]
@@ -92,13 +98,10 @@ class TrackMemory:
                 out[a] += float(np.dot(rev[a, b, M - m :], dQ[b, i - m : i]))
         return out
 
+    @functools.cached_property
     def _reversed(self) -> np.ndarray:
         """The history weights c_M, ..., c_1 of each pair, oldest first (made once)."""
-        rev = self.__dict__.get("_rev")
-        if rev is None:
-            rev = np.ascontiguousarray(self.near[:, :, :0:-1])
-            object.__setattr__(self, "_rev", rev)
-        return rev
+        return np.ascontiguousarray(self.near[:, :, :0:-1])
 
 
 def tail_table(memory: TrackMemory) -> np.ndarray:

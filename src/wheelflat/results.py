@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -57,6 +57,8 @@ class Result:
         for a metrics-only run
     solver : name of the solver that produced it
     accumulated : the metrics the solver accumulated during its march (:mod:`wheelflat.metrics`)
+    case : the :class:`wheelflat.scenario.Scenario` it was made from, kept so that :attr:`scenario` does not
+        check it (and warn) again
     """
 
     wagon: Wagon
@@ -69,6 +71,7 @@ class Result:
     series: dict[str, np.ndarray]
     solver: str = "reference"
     accumulated: dict[str, Any] | None = None
+    case: Scenario | None = field(default=None, repr=False, compare=False)
 
     @classmethod
     def of(
@@ -77,11 +80,13 @@ class Result:
         """The result of a march of the compiled ``system`` (:mod:`wheelflat.system`)."""
         c = system.scenario
         return cls(c.wagon, c.track, c.contact, c.flat, c.speed, system.settings, system.contact_stiffness, series,
-                   solver, accumulated)  # fmt: skip
+                   solver, accumulated, c)  # fmt: skip
 
     @property
     def scenario(self) -> Scenario:
         """The case that made this result."""
+        if self.case is not None:
+            return self.case
         from .scenario import Scenario
 
         return Scenario(self.wagon, self.track, self.contact, self.flat, self.speed)

@@ -55,8 +55,7 @@ def march_reference(system: System, memory: TrackMemory) -> dict[str, Any]:
     """March ``system`` with the direct convolution of ``memory``; see the module docstring for the contract."""
     veh, con, dt, n = system.vehicle, system.contacts, system.dt, system.steps
     nw = veh.n_wheels
-    if memory.n_wheels != nw:
-        raise ParameterError(f"track memory is for {memory.n_wheels} wheels, the vehicle has {nw}")
+    memory.check_wheels(nw)
     t = np.arange(n + 1) * dt
     r = system.inputs.samples(t, nw)
     c0 = memory.compliance.tolist()
@@ -67,7 +66,7 @@ def march_reference(system: System, memory: TrackMemory) -> dict[str, Any]:
     s = VehicleState.at_rest(veh)
     # z, v, a, rail, friction, stuck of each step (copies: the state's lists change in place)
     rows = [(list(s.z), list(s.v), list(s.a), [0.0] * nw, list(s.friction), list(s.stuck))]
-    measured = int(system.inputs.wheel[system.inputs.impact_term]) if system.inputs.impact_term >= 0 else 0
+    measured = system.inputs.measured_wheel
     acc = Accumulator(Qo[measured], dt, system.passages)
     observed = veh.lists.observed
 
@@ -116,12 +115,7 @@ def solve_reference(
     settings : time step [s], window [rev], Green's function settings
     green : a precomputed Green's function for (track, speed, dt), else it is computed
     """
-    return run_reference(Scenario(wagon, track, contact, flat, speed), settings, green)
-
-
-def run_reference(scenario: Scenario, settings: SolverSettings, green: GreenFunction | None = None) -> dict[str, Any]:
-    """:func:`solve_reference` for a built :class:`Scenario`."""
-    return solve_system(compile_system(scenario, settings), green)
+    return solve_system(compile_system(Scenario(wagon, track, contact, flat, speed), settings), green)
 
 
 def solve_system(system: System, green: GreenFunction | None = None) -> dict[str, Any]:

@@ -47,7 +47,6 @@ from .cluster import (
 )
 from .fast import march_fast
 from .kernel import KERNEL_VERSION, TrackKernel, track_kernel
-from .memory import TrackMemory
 from .metrics import METRICS
 from .params import Contact, EnvironmentFault, Flat, ParameterError, SolverSettings, Track, Wagon
 from .registry import lookup
@@ -147,8 +146,7 @@ def batch_task(items: list[tuple[str, Scenario]], settings: SolverSettings,
         warnings.simplefilter("ignore")  # the mu_s < mu_c note is given once, by the client
         for key, scenario in items:
             system = compile_system(scenario, settings)
-            memory = TrackMemory.single(kernel.near, kernel.poles, kernel.residues)
-            m = march_fast(system, memory, keep_series=False)["metrics"]
+            m = march_fast(system, kernel.memory, keep_series=False)["metrics"]
             m["static_load_N"] = scenario.wagon.static_load
             m["contact_stiffness_N_m"] = system.contact_stiffness
             out.append((key, m))

@@ -2,9 +2,9 @@
 
 Everything derived from the parameters is derived here, once: the vehicle's matrices and its table of
 friction elements (:mod:`wheelflat.vehicle`), each wheel's contact constants (Qo, kH, CH, delta_o), each
-wheel's inputs, the number of steps and the flat's passages, and the track memory (:mod:`wheelflat.memory`).
-Both solvers march over a :class:`System` and nothing else, so the number of wheels, friction elements and
-kernels is data.
+wheel's inputs, the number of steps and the flat's passages. Both solvers march over a :class:`System` and a
+track memory (:mod:`wheelflat.memory`: each solver's own, the direct weights or the fitted kernel) and
+nothing else, so the number of wheels, friction elements and kernels is data.
 """
 
 from __future__ import annotations
@@ -24,11 +24,10 @@ from .params import ParameterError, SolverSettings, Wagon
 from .scenario import Scenario
 from .vehicle import Vehicle, quarter_wagon
 
-#: input kinds of :attr:`Inputs.kind` (the fast solver's loop evaluates each kind, see fast._input)
+#: input kinds of :attr:`Inputs.kind` (the compiled loops evaluate each kind inline)
 COSINE_FLAT = 0
 #: columns of :attr:`Inputs.params` for a cosine flat
 P_SPEED, P_RADIUS, P_DEPTH, P_HALF, P_XI_MINUS, P_XI_PLUS = range(6)
-N_INPUT_PARAMS = 6
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,6 +71,11 @@ class Inputs:
     kind: np.ndarray
     params: np.ndarray
     impact_term: int
+
+    @property
+    def measured_wheel(self) -> int:
+        """The wheel whose contact force the metrics report: the one with the impacts' term (else wheel 0)."""
+        return int(self.wheel[self.impact_term]) if self.impact_term >= 0 else 0
 
     def samples(self, t: np.ndarray, n_wheels: int) -> np.ndarray:
         """r of each wheel at the times t [s] -> array (wheels, times) [m] (the reference solver's)."""
@@ -160,7 +164,8 @@ def compile_system(scenario: Scenario, settings: SolverSettings) -> System:
     w = scenario.wagon
     vehicle = quarter_wagon(w)
     contacts = contact_constants(scenario, vehicle.n_wheels)
-    check_settings(w, scenario.flat, scenario.speed, settings, float(contacts.tangent_stiffness.max()))
+    passages = Passages.of(w.wheel_radius, scenario.flat.length, settings.revolutions)
+    check_settings(w, scenario.flat, scenario.speed, settings, float(contacts.tangent_stiffness.max()), passages)
     return System(
         scenario=scenario,
         settings=settings,
@@ -168,7 +173,7 @@ def compile_system(scenario: Scenario, settings: SolverSettings) -> System:
         contacts=contacts,
         inputs=wheel_inputs(scenario),
         steps=window_steps(w, scenario.speed, settings),
-        passages=Passages.of(w.wheel_radius, scenario.flat.length, settings.revolutions),
+        passages=passages,
     )
 
 

@@ -39,6 +39,7 @@ This module is the reference: short and direct, in plain Python. The fast solver
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -94,33 +95,24 @@ class Vehicle:
             raise ParameterError(f"vehicle.mass = {self.mass.tolist()} [kg]: every mass must be positive")
         object.__setattr__(self, "coupling", np.dot(self.shape / self.mass, self.shape.T))
 
-    @property
+    @functools.cached_property
     def is_quarter(self) -> bool:
         """Whether this is the quarter wagon's layout (:func:`quarter_wagon`): coordinates (carbody, wheel),
         one element ``u = zc - zw``, the wheel on the second coordinate, the carbody observed."""
-        flag = self.__dict__.get("_quarter")
-        if flag is None:
-            flag = bool(
-                len(self.dofs) == 2 and self.n_elements == 1 and self.wheel_dof.tolist() == [1]
-                and self.shape.tolist() == [[1.0, -1.0]] and self.observed.tolist() == [1.0, 0.0]
-            )  # fmt: skip
-            object.__setattr__(self, "_quarter", flag)
-        return flag
+        return bool(
+            len(self.dofs) == 2 and self.n_elements == 1 and self.wheel_dof.tolist() == [1]
+            and self.shape.tolist() == [[1.0, -1.0]] and self.observed.tolist() == [1.0, 0.0]
+        )  # fmt: skip
 
-    @property
+    @functools.cached_property
     def lists(self) -> _Lists:
         """The same numbers as plain Python floats and lists, for the reference step (made once)."""
-        py = self.__dict__.get("_lists")
-        if py is None:
-            py = _Lists(
-                n=len(self.dofs), m=self.n_elements, mass=self.mass.tolist(), shape=self.shape.tolist(),
-                shape_t=self.shape.T.tolist(),
-                stiffness=self.stiffness.tolist(), preload=self.preload.tolist(), mu_kinetic=self.mu_kinetic.tolist(),
-                mu_stick=self.mu_stick.tolist(), wheel_dof=self.wheel_dof.tolist(), observed=self.observed.tolist(),
-                coupling=self.coupling.tolist(),
-            )  # fmt: skip
-            object.__setattr__(self, "_lists", py)
-        return py
+        return _Lists(
+            n=len(self.dofs), m=self.n_elements, mass=self.mass.tolist(), shape=self.shape.tolist(),
+            stiffness=self.stiffness.tolist(), preload=self.preload.tolist(), mu_kinetic=self.mu_kinetic.tolist(),
+            mu_stick=self.mu_stick.tolist(), wheel_dof=self.wheel_dof.tolist(), observed=self.observed.tolist(),
+            coupling=self.coupling.tolist(),
+        )  # fmt: skip
 
     @property
     def n_wheels(self) -> int:
@@ -139,7 +131,6 @@ class _Lists:
     m: int
     mass: list[float]
     shape: list[list[float]]
-    shape_t: list[list[float]]
     stiffness: list[float]
     preload: list[float]
     mu_kinetic: list[float]

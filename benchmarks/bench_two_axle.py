@@ -6,7 +6,7 @@ The empty Esx wagon with a 0.6 mm flat at 60 km/h over 2 revolutions, metrics on
 (its own loop, fast_quarter) and the two-axle half wagon (the preset esx-empty-two-axle, axles 5.40 m
 apart; fast_any, two wheels, two friction elements, fitted point and cross kernels assembled into one
 memory, each wheel's metrics), in one process, loops
-compiled and kernels fitted first, best of 7. Prints steps per second of each and their ratio.
+compiled and kernels fitted first, run by turns, best of 15. Prints steps per second of each and their ratio.
 """
 
 from __future__ import annotations
@@ -35,20 +35,25 @@ def systems() -> tuple[System, TrackMemory, System, TrackMemory]:
     return out[0], out[1], out[2], out[3]
 
 
-def best(system: System, memory: TrackMemory, runs: int = 7) -> float:
-    """Best wall time of a metrics-only march [s]."""
-    march_fast(system, memory, keep_series=False)  # compiled (or loaded from numba's cache) here
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        march_fast(system, memory, keep_series=False)
-        times.append(time.perf_counter() - t0)
-    return min(times)
+def best_pair(
+    one: tuple[System, TrackMemory], other: tuple[System, TrackMemory], rounds: int = 15
+) -> tuple[float, float]:
+    """Best wall times of metrics-only marches of two cases, run by turns so that both see the same machine
+    (a shared VM's speed drifts by tens of per cent within minutes) [s]."""
+    for system, memory in (one, other):
+        march_fast(system, memory, keep_series=False)  # compiled (or loaded from numba's cache) here
+    times: tuple[list[float], list[float]] = ([], [])
+    for _ in range(rounds):
+        for (system, memory), out in zip((one, other), times, strict=True):
+            t0 = time.perf_counter()
+            march_fast(system, memory, keep_series=False)
+            out.append(time.perf_counter() - t0)
+    return min(times[0]), min(times[1])
 
 
 def main() -> None:
     q, qm, two, tm = systems()
-    tq, tt = best(q, qm), best(two, tm)
+    tq, tt = best_pair((q, qm), (two, tm))
     print(f"steps {q.steps}; two-axle memory per pair: near steps {tm.lengths.tolist()}, terms {tm.terms.tolist()}")
     print(f"quarter wagon:  {q.steps / tq / 1e6:6.2f} M steps/s")
     print(f"two-axle wagon: {two.steps / tt / 1e6:6.2f} M steps/s ({tt / tq:.1f}x the quarter wagon's time)")

@@ -10,7 +10,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+
+from ._jit import njit
 
 #: a march looks at its stop flag every CHECK_EVERY + 1 steps (a few ms of work)
 CHECK_EVERY = 0xFFFF

@@ -12,8 +12,8 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from ._jit import njit
 from ._loop import (
     CHECK_EVERY,
     M_ACC,
@@ -48,7 +48,7 @@ from .inputs import (
     RAIL_PATH,
     check_kinds,
 )
-from .memory import TrackMemory, commit, history, tail_table
+from .memory import TrackMemory, commit, history, ring_position, tail_table
 from .system import System
 from .vehicle import link_force, solve_small
 
@@ -56,14 +56,15 @@ _solve_small = njit(cache=True, nogil=True)(solve_small)
 _link_force = njit(cache=True, nogil=True)(link_force)
 
 
-@njit(cache=True, nogil=True)
-def _solve_stuck(coupling: np.ndarray, idx: np.ndarray, ns: int, rhs: np.ndarray, lam: np.ndarray) -> None:
-    """The constraint forces of several stuck elements, ``G_SS lam = rhs`` (vehicle.forces); ``rhs`` is
-    overwritten."""
-    g = np.empty((ns, ns))
+@njit(cache=True, nogil=True, inline="always")
+def _solve_stuck(
+    coupling: np.ndarray, idx: np.ndarray, ns: int, rhs: np.ndarray, lam: np.ndarray, g: np.ndarray
+) -> None:  # fmt: skip
+    """The constraint forces of several stuck elements, ``G_SS lam = rhs`` (vehicle.forces), with G_SS
+    written row by row into the work array ``g``; ``rhs`` is overwritten. Inlined where it is called."""
     for p in range(ns):
         for q in range(ns):
-            g[p, q] = coupling[idx[p], idx[q]]
+            g[p * ns + q] = coupling[idx[p], idx[q]]
     _solve_small(g, rhs, lam, ns)
 
 
@@ -100,9 +101,9 @@ def _forces(
     """vehicle.forces over arrays: friction forces and accelerations for z, dQ and the stuck set; with
     ``check``, locked elements over their limit break loose (marked in ``broke``).
     ``veh`` is (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider),
-    ``work`` the work arrays (u, N, f, idx, rhs, lam, link)."""
+    ``work`` the work arrays (u, N, f, idx, rhs, lam, link, g)."""
     mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider = veh
-    u, N, f, idx, rhs, lam, link = work
+    u, N, f, idx, rhs, lam, link, g = work
     nel, ndof = shape.shape
     ns = 0
     _deflections(shape, z, preload, stiffness, series_k, slider, mu_stick, mu_k, u, N, link, stuck, direction, broke,
@@ -135,7 +136,7 @@ def _forces(
         if ns == 1:
             lam[0] = rhs[0] / coupling[idx[0], idx[0]]
         elif ns > 1:
-            _solve_stuck(coupling, idx, ns, rhs, lam)
+            _solve_stuck(coupling, idx, ns, rhs, lam, g)
         worst = -1
         excess = 0.0
         for p in range(ns):
@@ -212,7 +213,8 @@ def march_any(
     sz, sv, sa, sq, srail, sr, sfr, sst = series
     # the track memory's state: ring buffers of the last n0 forces, the tail's recursions
     buf = np.zeros((nw, 2 * n0))
-    tail_state = np.zeros((nw, nw, tail.shape[2], 2))
+    tail_state = np.zeros((nw, nw, 2, tail.shape[3]))  # memory.tail_states
+    pos = 0  # the ring position of step 0
     # the vehicle's state and work arrays
     z = np.zeros(ndof)
     v = np.zeros(ndof)
@@ -256,7 +258,8 @@ def march_any(
     for w in range(nw):
         c0[w] = near[w, w, 0]
     veh = (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider)
-    work_arrays = (u, Nw, fwork, idx, rhs, lam, link)
+    gwork = np.zeros(nel * nel)
+    work_arrays = (u, Nw, fwork, idx, rhs, lam, link, gwork)
     sbroke = np.zeros(nel, dtype=np.bool_)
     scratch = (st_work, dir_work, dem_work, fr_work, awork, sbroke)
     imp_speed = in_par[impact_term, P_SPEED] if impact_term >= 0 else 0.0
@@ -308,7 +311,8 @@ def march_any(
                 index = (where - in_par[term, P_START]) / in_par[term, P_STEP]
                 off, count = int(in_par[term, P_OFFSET]), int(in_par[term, P_COUNT])
                 r[in_wheel[term]] += along_path(in_paths, off, count, index)
-        history(near, lengths, terms, tail, buf, tail_state, i, hist)
+        pos = ring_position(pos, n0)
+        history(near, lengths, terms, tail, buf, tail_state, pos, hist)
         # velocity Verlet: kick, drift (vehicle.step)
         for e in range(nel):
             bve = 0.0
@@ -363,7 +367,7 @@ def march_any(
             if ns == 1:
                 lam[0] = rhs[0] / coupling[idx[0], idx[0]]
             elif ns > 1:
-                _solve_stuck(coupling, idx, ns, rhs, lam)
+                _solve_stuck(coupling, idx, ns, rhs, lam, gwork)
             worst = -1
             excess = 0.0
             for q in range(ns):
@@ -454,7 +458,7 @@ def march_any(
                 u[e] += shape[e, d] * z[d]
             if not math.isinf(series_k[e]) and not stuck[e]:
                 slider[e] = u[e] + friction[e] / series_k[e]  # vehicle.commit_sliders
-        commit(buf, i, dQ)
+        commit(buf, pos, dQ)
         finite = True
         for d in range(ndof):
             finite = finite and math.isfinite(z[d])

@@ -15,8 +15,8 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from ._jit import njit
 from ._loop import (
     CHECK_EVERY,
     M_ACC,

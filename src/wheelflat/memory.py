@@ -18,8 +18,8 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from ._jit import njit
 from .params import ParameterError
 
 #: a response under one wheel to another's force within the same step, relative to the point's, below which
@@ -175,16 +175,33 @@ class TrackMemory:
 
 
 def tail_table(memory: TrackMemory) -> np.ndarray:
-    """The exponential tail as one real array ``[a, b, k, (Re pole, Im pole, Re residue, Im residue)]``, the
-    layout :func:`history` reads."""
+    """The exponential tail as one real array ``[a, b, (Re pole, Im pole, Re residue, Im residue), k]``, the
+    layout :func:`history` reads (each quantity contiguous over the terms, so that their recursions run as
+    vector operations)."""
     p, r = memory.poles, memory.residues
-    return np.ascontiguousarray(np.stack([p.real, p.imag, r.real, r.imag], axis=-1))
+    return np.ascontiguousarray(np.stack([p.real, p.imag, r.real, r.imag], axis=2))
 
 
-@njit(cache=True, nogil=True)
+def tail_states(memory: TrackMemory) -> np.ndarray:
+    """The tail's states at rest, ``[a, b, (Re, Im), k]`` [m], the layout :func:`history` advances."""
+    nw, _, nk = memory.poles.shape
+    return np.zeros((nw, nw, 2, nk))
+
+
+@njit(cache=True, nogil=True, inline="always")
+def ring_position(pos: int, n0: int) -> int:
+    """The ring buffers' position of step i from that of step i - 1: ``(-i) mod n0``, counted down (a division
+    a step would cost more than a pair's sums)."""
+    return pos - 1 if pos > 0 else n0 - 1
+
+
+# fastmath: the sums' order is the compiler's, so that they run as vector operations (the reference's direct
+# convolution, a BLAS dot, does the same); fixed by the compiled code, so a run repeats bit for bit on one
+# machine. reassoc and contract only: no assumption about infinities or NaN, which the loop checks after.
+@njit(cache=True, nogil=True, fastmath={"reassoc", "contract"})
 def history(
     near: np.ndarray, lengths: np.ndarray, terms: np.ndarray, tail: np.ndarray, buf: np.ndarray, state: np.ndarray,
-    i: int, out: np.ndarray,
+    pos: int, out: np.ndarray,
 ) -> None:  # fmt: skip
     """Rail displacement under each wheel at step i from the forces before it, into ``out`` [m]: the tail's
     recursions advanced by the force that leaves the near window, then the near weights.
@@ -193,52 +210,43 @@ def history(
     ----------
     near, lengths, terms : :attr:`TrackMemory.near` [m/N], each pair's near length and tail terms [-]
     tail : :func:`tail_table` of the memory
-    buf : ``buf[b]``, wheel b's last n0 forces, written twice by :func:`commit` so that the near sum reads
-        them without wrapping [N]
-    state : the tail's states ``[a, b, k, (Re, Im)]`` [m]
-    i : the step
+    buf : ``buf[b]``, wheel b's last n0 forces, newest first, written twice by :func:`commit` so that the
+        near sums read them forward without wrapping: ``buf[b, pos + j]`` is dQ_b[i - j], 1 <= j <= n0 [N]
+    state : the tail's states (:func:`tail_states`) [m]
+    pos : step i's position in the ring buffers, ``(-i) mod n0`` (:func:`ring_position`)
     out : the history of each wheel [m]
     """
     nw = near.shape[0]
-    n0 = near.shape[2]
-    pos = i % n0
-    base = pos + n0
     for a in range(nw):
         h = 0.0
         for b in range(nw):
-            c, x, t, s = near[a, b], buf[b], tail[a, b], state[a, b]
             m = lengths[a, b]
-            old = x[base - m]  # dQ_b[i - m], leaving the pair's near window; x[base - j] is dQ_b[i - j], 1 <= j <= n0
-            for k in range(terms[a, b]):
-                s_re = s[k, 0]
-                s_im = s[k, 1]
-                re = t[k, 0] * s_re - t[k, 1] * s_im + t[k, 2] * old
-                im = t[k, 0] * s_im + t[k, 1] * s_re + t[k, 3] * old
-                s[k, 0] = re
-                s[k, 1] = im
-                h += re
-            # four partial sums: a single running sum makes every add wait for the one before (no SIMD
-            # without fastmath); the order is fixed, so the result is the same on every run
-            h0 = h1 = h2 = h3 = 0.0
-            j = 1
-            while j + 3 < m:
-                h0 += c[j] * x[base - j]
-                h1 += c[j + 1] * x[base - j - 1]
-                h2 += c[j + 2] * x[base - j - 2]
-                h3 += c[j + 3] * x[base - j - 3]
-                j += 4
-            while j < m:
-                h0 += c[j] * x[base - j]
-                j += 1
-            h += (h0 + h1) + (h2 + h3)
+            # 1-d views indexed by their loop counters: the form the compiler turns into vector operations
+            x = buf[b, pos : pos + m]  # x[j] = dQ_b[i - j]
+            c = near[a, b, :m]
+            nk = terms[a, b]
+            if nk:
+                old = buf[b, pos + m]  # dQ_b[i - m], leaving the pair's near window
+                t, s = tail[a, b], state[a, b]
+                part = 0.0
+                for k in range(nk):
+                    re = t[0, k] * s[0, k] - t[1, k] * s[1, k] + t[2, k] * old
+                    im = t[0, k] * s[1, k] + t[1, k] * s[0, k] + t[3, k] * old
+                    s[0, k] = re
+                    s[1, k] = im
+                    part += re
+                h += part
+            part = 0.0
+            for j in range(1, m):
+                part += c[j] * x[j]
+            h += part
         out[a] = h
 
 
 @njit(cache=True, nogil=True)
-def commit(buf: np.ndarray, i: int, dQ: np.ndarray) -> None:
-    """Record the forces dQ [N] of step i in the ring buffers."""
+def commit(buf: np.ndarray, pos: int, dQ: np.ndarray) -> None:
+    """Record the forces dQ [N] of step i, whose ring position is ``pos``, in the ring buffers."""
     n0 = buf.shape[1] // 2
-    pos = i % n0
     for b in range(buf.shape[0]):
         buf[b, pos] = dQ[b]
         buf[b, pos + n0] = dQ[b]

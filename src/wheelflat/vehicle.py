@@ -309,33 +309,34 @@ def _dot(row: Sequence[float], x: Sequence[float]) -> float:
 
 
 def solve_small(g: Any, b: Any, x: Any, n: int) -> None:
-    """Solve ``g[:n, :n] x = b[:n]`` into ``x`` by Gaussian elimination with partial pivoting; ``g`` and ``b``
-    are overwritten.
+    """Solve ``G x = b[:n]`` into ``x`` by Gaussian elimination with partial pivoting, G the n x n matrix
+    stored row by row in ``g`` (``G[i][j] = g[i * n + j]``); ``g`` and ``b`` are overwritten.
 
     For the constraint forces of a few stuck elements (n is their number). Written with plain indexing
-    only, so that the reference runs it on lists and the compiled loops compile the same source
-    (:mod:`wheelflat.fast_any`): the two add and multiply in the same order, and LAPACK's solver, which
-    a compiled loop would otherwise call, takes longer to compile than the whole rest of the loop.
+    of flat sequences only, so that the reference runs it on lists and the compiled loops compile the
+    same source (:mod:`wheelflat.fast_any`, on a work array made once): the two add and multiply in the
+    same order, and LAPACK's solver, which a compiled loop would otherwise call, takes longer to compile
+    than the whole rest of the loop.
     """
     for k in range(n):
         piv = k
         for i in range(k + 1, n):
-            if abs(g[i][k]) > abs(g[piv][k]):
+            if abs(g[i * n + k]) > abs(g[piv * n + k]):
                 piv = i
         if piv != k:
             for j in range(n):
-                g[k][j], g[piv][j] = g[piv][j], g[k][j]
+                g[k * n + j], g[piv * n + j] = g[piv * n + j], g[k * n + j]
             b[k], b[piv] = b[piv], b[k]
         for i in range(k + 1, n):
-            f = g[i][k] / g[k][k]
+            f = g[i * n + k] / g[k * n + k]
             for j in range(k + 1, n):
-                g[i][j] -= f * g[k][j]
+                g[i * n + j] -= f * g[k * n + j]
             b[i] -= f * b[k]
     for i in range(n - 1, -1, -1):
         r = b[i]
         for j in range(i + 1, n):
-            r -= g[i][j] * x[j]
-        x[i] = r / g[i][i]
+            r -= g[i * n + j] * x[j]
+        x[i] = r / g[i * n + i]
 
 
 def link_force(
@@ -454,7 +455,7 @@ def forces(veh: Vehicle, s: VehicleState, check: bool = True) -> list[int]:
         for q in range(len(S)):
             rhs[q] = -_dot(shape[S[q]], f_m)
         if len(S) > 1:
-            g = [[p.coupling[e][c] for c in S] for e in S]
+            g = [p.coupling[e][c] for e in S for c in S]
             lam = [0.0] * len(S)
             solve_small(g, rhs, lam, len(S))
         else:

@@ -178,9 +178,9 @@ def test_the_stuck_set_solve_is_lapacks_answer_and_the_same_in_both_loops():
             b = rng.normal(size=n) * 1e4
             want = np.linalg.solve(G, b)
             x_py = [0.0] * n
-            solve_small(G.tolist(), b.tolist(), x_py, n)
+            solve_small(G.ravel().tolist(), b.tolist(), x_py, n)  # G row by row
             x_nb = np.zeros(n)
-            _solve_small(G.copy(), b.copy(), x_nb, n)
+            _solve_small(G.ravel().copy(), b.copy(), x_nb, n)
             assert np.allclose(x_py, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
             assert np.array_equal(np.asarray(x_py), x_nb)
 

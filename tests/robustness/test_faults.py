@@ -479,3 +479,27 @@ def test_a_cross_kernel_is_cached_on_disk_and_checked_when_loaded(tmp_path, monk
     KC._cached.cache_clear()
     assert KC.cross_kernel(track, V, s, -d) is fresh and fits  # the other offset is another entry
     KC._cached.cache_clear()
+
+
+def test_compiled_code_is_cached_under_a_key_of_every_source_file(tmp_path):
+    """numba checks a cached function against its own file only (numba issue #1833): a change to the track
+    memory's history left the time loop, cached from another file, running the old code. Every compiled
+    function of the package is cached under a hash of all its source files (wheelflat._jit), so any change to
+    any of them compiles afresh."""
+    from wheelflat import _jit, contact, fast_any, fast_quarter, memory
+
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "a.py").write_text("x = 1\n")
+    (tmp_path / "sub" / "b.py").write_text("y = 2\n")
+    key = _jit.source_key(tmp_path)
+    assert _jit.source_key(tmp_path) == key  # the same sources, the same compiled code
+    (tmp_path / "sub" / "b.py").write_text("y = 3\n")  # a callee's file in another folder
+    changed = _jit.source_key(tmp_path)
+    assert changed != key
+    (tmp_path / "sub" / "b.py").rename(tmp_path / "sub" / "c.py")  # the same text under another name
+    assert _jit.source_key(tmp_path) not in (key, changed)
+    folder = _jit.cache_folder()
+    assert folder.endswith(f"wheelflat-{_jit.source_key()}")
+    for func in (memory.history, memory.commit, fast_any.march_any, fast_any._solve_small, fast_quarter.march_quarter,
+                 contact.solve_contact):  # fmt: skip
+        assert func._cache._cache_path.startswith(folder), func

@@ -5,8 +5,9 @@
 The empty Esx wagon with a 0.6 mm flat at 60 km/h over 2 revolutions, metrics only: the quarter wagon
 (its own loop, fast_quarter) and the two-axle half wagon (the preset esx-empty-two-axle, axles 5.40 m
 apart; fast_any, two wheels, two friction elements, fitted point and cross kernels assembled into one
-memory, each wheel's metrics), in one process, loops
-compiled and kernels fitted first, run by turns, best of 15. Prints steps per second of each and their ratio.
+memory, each wheel's metrics), and the quarter wagon again on the array loop (fast_any, any_layout=True),
+in one process, loops compiled and kernels fitted first, run by turns, best of 15. Prints steps per second
+of each and their ratios.
 """
 
 from __future__ import annotations
@@ -35,27 +36,26 @@ def systems() -> tuple[System, TrackMemory, System, TrackMemory]:
     return out[0], out[1], out[2], out[3]
 
 
-def best_pair(
-    one: tuple[System, TrackMemory], other: tuple[System, TrackMemory], rounds: int = 15
-) -> tuple[float, float]:
-    """Best wall times of metrics-only marches of two cases, run by turns so that both see the same machine
-    (a shared VM's speed drifts by tens of per cent within minutes) [s]."""
-    for system, memory in (one, other):
-        march_fast(system, memory, keep_series=False)  # compiled (or loaded from numba's cache) here
-    times: tuple[list[float], list[float]] = ([], [])
+def best_by_turns(cases: list[tuple[System, TrackMemory, bool]], rounds: int = 15) -> list[float]:
+    """Best wall times of metrics-only marches of the cases (system, memory, any_layout), run by turns so that
+    all see the same machine (a shared VM's speed drifts by tens of per cent within minutes) [s]."""
+    for system, memory, any_layout in cases:
+        march_fast(system, memory, keep_series=False, any_layout=any_layout)  # compiled or loaded here
+    times: list[list[float]] = [[] for _ in cases]
     for _ in range(rounds):
-        for (system, memory), out in zip((one, other), times, strict=True):
+        for (system, memory, any_layout), out in zip(cases, times, strict=True):
             t0 = time.perf_counter()
-            march_fast(system, memory, keep_series=False)
+            march_fast(system, memory, keep_series=False, any_layout=any_layout)
             out.append(time.perf_counter() - t0)
-    return min(times[0]), min(times[1])
+    return [min(t) for t in times]
 
 
 def main() -> None:
     q, qm, two, tm = systems()
-    tq, tt = best_pair((q, qm), (two, tm))
+    tq, ta, tt = best_by_turns([(q, qm, False), (q, qm, True), (two, tm, False)])
     print(f"steps {q.steps}; two-axle memory per pair: near steps {tm.lengths.tolist()}, terms {tm.terms.tolist()}")
     print(f"quarter wagon:  {q.steps / tq / 1e6:6.2f} M steps/s")
+    print(f"quarter wagon on the array loop (fast_any): {q.steps / ta / 1e6:6.2f} M steps/s ({tq / ta:.2f}x)")
     print(f"two-axle wagon: {two.steps / tt / 1e6:6.2f} M steps/s ({tt / tq:.1f}x the quarter wagon's time)")
 
 

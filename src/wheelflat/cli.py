@@ -395,6 +395,13 @@ def sweep(
         Path | None,
         typer.Option(help="TOML file: [sweep], [sweep.set], and the fixed [wagon], [track], [contact], [solver]."),
     ] = None,
+    suspension: Annotated[
+        str | None,
+        typer.Option(
+            help="Friction element of every case: coulomb (the paper's rigid one) or link (friction through a series "
+            "stiffness, --set wagon.ks=VALUES [N/m]) [default: the preset's, coulomb]."
+        ),
+    ] = None,
     track: Annotated[str | None, typer.Option(help="Track preset.")] = None,
     revolutions: Annotated[float | None, typer.Option(help="Window [wheel revolutions] of every case.")] = None,
     dt: Annotated[float | None, typer.Option(help="Time step [s].")] = None,
@@ -437,7 +444,9 @@ def sweep(
         settings["dt"] = dt
     options = {"wagon": wagon, "speed": speed, "flat_depth": flat_depth, "flat_length": flat_length,
                "flat_shape": flat_shape, "flat_input": flat_input, "contact": contact}  # fmt: skip
-    study = build_spec(spec_file=spec, options=options, sets=set_, track=track, settings=settings)
+    study = build_spec(
+        spec_file=spec, options=options, sets=set_, track=track, settings=settings, suspension=suspension
+    )
     try:
         report = run_sweep(
             study, out, workers=workers, scheduler=scheduler, batch_size=batch_size, csv=csv, force=force,

@@ -15,7 +15,7 @@ from typing import Any
 
 from . import presets
 from .paramfile import Parameters, parse_tables, read_toml
-from .params import Contact, ParameterError, SolverSettings
+from .params import SUSPENSION_LAWS, Contact, ParameterError, SolverSettings
 from .registry import lookup, parse_quantity
 
 #: basic axes: name -> (long name, unit)
@@ -159,9 +159,12 @@ class SweepSpec:
                 "--flat-depth with --flat-shape new: a new flat's depth follows from its length (the chord's "
                 "sagitta); study the depths of the other shapes in a study of their own"
             )
-        for name in self.base:
+        for name, value in self.base.items():
             group, _, fld = name.partition(".")
-            if fld not in ("name", "source"):
+            if name == "wagon.suspension":
+                if value not in SUSPENSION_LAWS:
+                    raise ParameterError(f"wagon.suspension = {value!r} is not one of {', '.join(SUSPENSION_LAWS)}")
+            elif fld not in ("name", "source"):
                 canonical_parameter(name)
 
     @property
@@ -197,13 +200,16 @@ def build_spec(
     sets: list[str] | None = None,
     track: str | None = None,
     settings: dict[str, Any] | None = None,
+    suspension: str | None = None,
 ) -> SweepSpec:
     """Combine a TOML sweep file with command-line options (options win).
 
     The file is a parameter file (:mod:`wheelflat.paramfile`: ``[wagon]``, ``[track]``, ``[contact]``,
     ``[solver]``, whose values are fixed for every case) plus a ``[sweep]`` table with the basic axes as
     lists or range strings and an optional ``[sweep.set]`` table of ``"group.name" = [values]``. A key in
-    the wrong place, or in none, is an error naming it and where it belongs.
+    the wrong place, or in none, is an error naming it and where it belongs. ``suspension`` (the friction
+    element's law for every case, as ``[wagon] suspension``) is fixed, not an axis: the link law needs its
+    series stiffness, which the paper's rigid element refuses, so the two laws are studied separately.
     """
     doc = read_toml(spec_file) if spec_file is not None else {}
     source = f"--spec {spec_file}"
@@ -262,6 +268,8 @@ def build_spec(
             seen[canonical] = name
             axes[canonical] = parse_values(name, raw)  # the command line's --set wins over the file's
     fixed = {f"{g}.{k}": v for g, ch in base.changes.items() for k, v in ch.items()}
+    if suspension is not None:  # the command line wins over the file's [wagon] suspension
+        fixed["wagon.suspension"] = suspension
     if "contact.stiffness" in axes or "contact.stiffness" in fixed:
         if "hertz" in axes["contact"]:
             raise ParameterError(

@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from wheelflat import SolverSettings, presets
+from wheelflat import ParameterError, SolverSettings, presets
 from wheelflat.scenario import Scenario
 from wheelflat.study.cases import CaseBuilder, canonical_case, case_key, case_keys
 from wheelflat.sweepspec import build_spec
@@ -92,3 +92,23 @@ def test_a_study_takes_the_two_axle_wagons_and_their_parameters_as_axes():
     assert got == [(4200.0, 4.85), (4200.0, 5.4), (18700.0, 4.85), (18700.0, 5.4)]
     assert all(sc.wagon.wheels == 2 for sc in scenarios)
     assert len(set(case_keys(scenarios, spec.settings))) == 4
+
+
+def test_a_study_of_the_link_law_takes_its_series_stiffness_as_an_axis(tmp_path):
+    # issue 15: `sweep --suspension link --set wagon.ks=...` (and a spec's [wagon] suspension = "link") used to
+    # be refused as an unknown sweep parameter, so the link law could not be studied; the law is fixed for the
+    # study (the paper's rigid element refuses a series stiffness, so the two are studied apart)
+    spec = build_spec(options={"speed": "60"}, sets=["wagon.ks=1e8,1e10"], suspension="link")
+    scenarios = [CaseBuilder(spec).scenario(c) for c in spec.cases()]
+    assert [(sc.wagon.suspension, sc.wagon.friction_series_stiffness) for sc in scenarios] == [
+        ("link", 1e8),
+        ("link", 1e10),
+    ]
+    assert len(set(case_keys(scenarios, spec.settings))) == 2
+    file = tmp_path / "link.toml"
+    file.write_text('[wagon]\nsuspension = "link"\n[sweep.set]\n"wagon.ks" = [1e9]\n')
+    from_file = build_spec(spec_file=file)
+    assert CaseBuilder(from_file).scenario(from_file.cases()[0]).wagon.suspension == "link"
+    assert build_spec(spec_file=file, suspension="coulomb", sets=[]).base["wagon.suspension"] == "coulomb"
+    with pytest.raises(ParameterError, match="wagon.suspension = 'viscous' is not one of coulomb, link"):
+        build_spec(suspension="viscous")

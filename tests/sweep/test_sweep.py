@@ -124,6 +124,24 @@ def test_sweep_equals_single_runs_and_carries_provenance(tmp_path):
     assert run_sweep(spec, tmp_path / "s.nc", workers=1, quiet=True, force=True).computed == 0
 
 
+def test_a_study_of_the_link_law_equals_single_runs(tmp_path):
+    # issue 15: the link law for every case (sweep --suspension link) with its series stiffness as an axis; its
+    # provenance names the wagon as in the first value of that axis, as no link wagon exists without one
+    spec = build_spec(options={"speed": "60"}, sets=["wagon.ks=1e8,1e10"], suspension="link",
+                      settings={"revolutions": 0.6})  # fmt: skip
+    run_sweep(spec, tmp_path / "s.nc", workers=1, quiet=True)
+    ds = xr.open_dataset(tmp_path / "s.nc")
+    base = json.loads(ds.attrs["base_parameters_json"])
+    assert base["set_axes_at"] == "first value" and base["changes"] == {"wagon.suspension": "link"}
+    assert base["wagons"]["esx-loaded"]["friction_series_stiffness"] == 1e8
+    for ks in (1e8, 1e10):
+        wagon = wheelflat.presets.wagon("esx-loaded").replace(suspension="link", friction_series_stiffness=ks)
+        m = wheelflat.simulate(wagon=wagon, speed_kmh=60, revolutions=0.6, metrics_only=True).metrics
+        sel = ds.sel(wagon_friction_series_stiffness=ks).squeeze()
+        assert float(sel["contact_force_max"]) == m["contact_force_max_N"]
+    ds.close()
+
+
 def test_a_study_of_flat_shapes_equals_single_runs(tmp_path):
     # the shape and input axes (issue 14): each case is the single run of its flat
     spec = build_spec(options={"speed": "80", "flat_shape": "new,rounded", "flat_input": "raw,trajectory",

@@ -49,9 +49,16 @@ def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) 
         data[metric.variable] = (dims, values, {"long_name": metric.meaning, "units": metric.cf_unit})
     first = {name: spec.axes[name][0] for name in BASIC_AXES}  # the base: no --set axis
     builder = CaseBuilder(spec)
-    base = {
-        "track": builder.parts(first)[1].to_dict(),
-        "wagons": {w: builder.parts(first | {"wagon": w})[0].to_dict() for w in spec.axes["wagon"]},
+    base: dict[str, Any] = {}
+    try:
+        parts = {w: builder.parts(first | {"wagon": w}) for w in spec.axes["wagon"]}
+    except ParameterError:  # no valid wagon without an axis's value (the link law's series stiffness, say)
+        first = {name: values[0] for name, values in spec.axes.items()}
+        parts = {w: builder.parts(first | {"wagon": w}) for w in spec.axes["wagon"]}
+        base["set_axes_at"] = "first value"
+    base |= {
+        "track": next(iter(parts.values()))[1].to_dict(),
+        "wagons": {w: p[0].to_dict() for w, p in parts.items()},
         "changes": spec.base,
     }
     attrs = {

@@ -213,7 +213,7 @@ def march_any(
     sz, sv, sa, sq, srail, sr, sfr, sst = series
     # the track memory's state: ring buffers of the last n0 forces, the tail's recursions
     buf = np.zeros((nw, 2 * n0))
-    tail_state = np.zeros((nw, nw, 2, tail.shape[3]))  # memory.tail_states
+    tail_state = np.zeros((nw, nw, 2, tail.shape[3]))  # [a, b, (Re, Im), k], as memory.history reads it
     pos = 0  # the ring position of step 0
     # the vehicle's state and work arrays
     z = np.zeros(ndof)

@@ -182,12 +182,6 @@ def tail_table(memory: TrackMemory) -> np.ndarray:
     return np.ascontiguousarray(np.stack([p.real, p.imag, r.real, r.imag], axis=2))
 
 
-def tail_states(memory: TrackMemory) -> np.ndarray:
-    """The tail's states at rest, ``[a, b, (Re, Im), k]`` [m], the layout :func:`history` advances."""
-    nw, _, nk = memory.poles.shape
-    return np.zeros((nw, nw, 2, nk))
-
-
 @njit(cache=True, nogil=True, inline="always")
 def ring_position(pos: int, n0: int) -> int:
     """The ring buffers' position of step i from that of step i - 1: ``(-i) mod n0``, counted down (a division
@@ -212,7 +206,7 @@ def history(
     tail : :func:`tail_table` of the memory
     buf : ``buf[b]``, wheel b's last n0 forces, newest first, written twice by :func:`commit` so that the
         near sums read them forward without wrapping: ``buf[b, pos + j]`` is dQ_b[i - j], 1 <= j <= n0 [N]
-    state : the tail's states (:func:`tail_states`) [m]
+    state : the tail's states ``[a, b, (Re, Im), k]``, zero at rest [m]
     pos : step i's position in the ring buffers, ``(-i) mod n0`` (:func:`ring_position`)
     out : the history of each wheel [m]
     """

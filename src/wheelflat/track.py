@@ -40,7 +40,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from .params import SolverSettings, Track
+from .params import ParameterError, SolverSettings, Track
 
 FloatArray = NDArray[np.float64]
 
@@ -79,6 +79,45 @@ def receptance(track: Track, speed: float, omega: FloatArray | float, offset: fl
     alpha : complex receptance [m/N], same shape as ``omega``; the response to ``F exp(i Omega t)``
         is ``alpha F exp(i Omega t)``.
     """
+    return moving_frame_response(track, speed, omega, offset, "displacement")
+
+
+#: what :func:`moving_frame_response` gives per unit force, and its unit
+RESPONSES = {
+    "displacement": "m/N",  # the rail's, w
+    "moment": "N m/N",  # the rail's bending moment, -EI d2w/dx2
+    "shear": "N/N",  # the rail's shear force, dM/dx
+    "sleeper_displacement": "m/N",  # ws
+    "pad_force": "N/m/N",  # per unit length of rail: kp (w - ws) + cp (w - ws)_t
+    "ballast_force": "N/m/N",  # per unit length: kb ws + cb ws_t
+}
+
+
+def moving_frame_response(
+    track: Track, speed: float, omega: FloatArray | float, offset: FloatArray | float, quantity: str
+) -> NDArray[np.complex128]:
+    """A track quantity at ``offset`` from a harmonic load riding at ``speed``, per unit force (:data:`RESPONSES`).
+
+    Each quantity is the displacement's wavenumber integral (:func:`receptance`) with its own factor, which
+    the residues carry: the sleeper moves by ``Kp / (Kp + Ks)`` of the rail (Eq. 6), the ballast pushes with
+    ``kb + i omega cb`` times that, the pad with ``Kp`` times the rail's motion relative to the sleeper,
+    ``Ks / (Kp + Ks)`` of the rail's; the moment ``-EI w''`` is a factor ``EI k^2`` and the shear ``dM/dx``
+    a factor ``i EI k^3``. Signs: displacement downward (the load's direction) positive, sagging moment
+    positive, compression of pad and ballast positive. The shear jumps by the load at d = 0, where it is
+    refused; the other quantities are continuous.
+
+    Parameters
+    ----------
+    speed : V [m/s]
+    omega : Omega, frequency of the load as seen riding with it [rad/s]; 0 for a constant load
+    offset : d, ahead of the load for d > 0, behind for d < 0 [m]; an array gives an axis after omega's
+    quantity : a key of :data:`RESPONSES`
+    """
+    if quantity not in RESPONSES:
+        raise ParameterError(f"track quantity {quantity!r} is not one of {', '.join(RESPONSES)}")
+    offsets = np.atleast_1d(np.asarray(offset, dtype=float)).ravel()
+    if quantity == "shear" and np.any(offsets == 0.0):
+        raise ParameterError("the rail's shear force jumps by the load under it: read it at an offset other than 0 m")
     om = np.asarray(omega, dtype=float)
     Om = om.reshape(-1, 1)
     V = float(speed)
@@ -86,11 +125,22 @@ def receptance(track: Track, speed: float, omega: FloatArray | float, offset: fl
     kp0, cp, kb, cb = track.pad_stiffness, track.pad_damping, track.ballast_stiffness, track.ballast_damping
     # polynomials in k, one row per Omega, coefficients in increasing order; w = Omega - V k
     one = np.ones_like(Om)
+    zero = 0 * one
     kp = np.hstack([kp0 + 1j * cp * Om, -1j * cp * V * one])
     ks = np.hstack([kb + 1j * cb * Om - ms * Om**2, (2 * ms * Om - 1j * cb) * V, -ms * V**2 * one])
-    rail = np.hstack([kp[:, :1] - m * Om**2, kp[:, 1:] + 2 * m * Om * V, -m * V**2 * one, 0 * one, EI * one])
-    num = _pad(kp, 3) + ks
+    rail = np.hstack([kp[:, :1] - m * Om**2, kp[:, 1:] + 2 * m * Om * V, -m * V**2 * one, zero, EI * one])
+    num = _pad(kp, 3) + ks  # the rail's displacement: (Kp + Ks) / P
     den = _polymul(rail, num) - _pad(_polymul(kp, kp), 7)
+    if quantity == "moment":
+        num = np.hstack([zero, zero, EI * num])
+    elif quantity == "shear":
+        num = np.hstack([zero, zero, zero, 1j * EI * num])
+    elif quantity == "sleeper_displacement":
+        num = kp
+    elif quantity == "ballast_force":
+        num = _polymul(kp, np.hstack([kb + 1j * cb * Om, -1j * cb * V * one]))
+    elif quantity == "pad_force":
+        num = _polymul(kp, ks)
     deg = int(np.max(np.nonzero(np.any(den != 0, axis=0))[0]))  # 6, or 4 when V = 0
     den = den[:, : deg + 1]
     companion = np.zeros((Om.shape[0], deg, deg), dtype=complex)
@@ -99,11 +149,20 @@ def receptance(track: Track, speed: float, omega: FloatArray | float, offset: fl
     roots = np.linalg.eigvals(companion).astype(complex)
     dden = den[:, 1:] * np.arange(1, deg + 1)
     terms = _polyval(num, roots) / _polyval(dden, roots)
-    upper = offset >= 0
-    side = roots.imag > 0 if upper else roots.imag < 0
-    decaying = np.exp(1j * np.where(side, roots, 0.0) * offset)  # the other side's would overflow
-    alpha = (1j if upper else -1j) * np.sum(np.where(side, terms * decaying, 0.0), axis=1)
-    return alpha.reshape(om.shape)
+    return np.stack([residue_sum(roots[j], terms[j], offsets) for j in range(roots.shape[0])]).reshape(
+        om.shape + np.shape(offset)
+    )
+
+
+def residue_sum(roots: NDArray[np.complex128], terms: NDArray[np.complex128], offsets: FloatArray) -> NDArray:
+    """``(1/2 pi) int exp(i k d) num/den dk`` at each offset d from the poles ``roots`` and their residues
+    ``terms``: ``i sum Res exp(i k d)`` over the upper half-plane for d >= 0, ``-i sum`` over the lower for
+    d < 0 (the other side's exponentials would overflow)."""
+    d = offsets[:, None]
+    upper = d >= 0
+    side = np.where(upper, roots.imag > 0, roots.imag < 0)
+    decaying = np.exp(1j * np.where(side, roots, 0.0) * d)
+    return np.asarray(np.where(upper[:, 0], 1j, -1j) * np.sum(np.where(side, terms * decaying, 0.0), axis=1))
 
 
 def _pad(a: NDArray[np.complex128], n: int) -> NDArray[np.complex128]:

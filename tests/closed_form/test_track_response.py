@@ -1,0 +1,137 @@
+"""The track's response at a distance from a load riding along it (issue 16, first part: constant loads), against
+truths that are not the residues it is computed by: Hetényi's closed forms at rest, the moving-frame ODE solved
+in real space at speed, and vertical equilibrium."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wheelflat import ParameterError, presets
+from wheelflat.track_response import static_loads_response, steady_response
+
+TRACK = presets.track("ballasted-concrete")
+P = 100e3  # a wheel's static load [N]
+
+
+def _winkler(track):
+    """Hetényi's beam: the pad and the ballast in series are the foundation modulus k [N/m^2], and beta [1/m]."""
+    k = track.pad_stiffness * track.ballast_stiffness / (track.pad_stiffness + track.ballast_stiffness)
+    return k, (k / (4 * track.bending_stiffness)) ** 0.25
+
+
+def test_at_rest_it_is_hetenyis_beam_on_an_elastic_foundation():
+    """Hetényi (1946) Ch. II, a point load P on an infinite beam: w = P beta / (2k) A(beta x),
+    M = P / (4 beta) C(beta x), Q = -sign(x) P / 2 D(beta x), with A = e^-u (cos u + sin u),
+    C = e^-u (cos u - sin u), D = e^-u cos u, u = beta |x|; the foundation's pressure is k w, and at rest the
+    pad carries what the ballast does. To 1e-10 of each quantity's largest value: the residues' round-off
+    (the eigenvalues of a 4 x 4 companion matrix) is ~1e-14."""
+    k, beta = _winkler(TRACK)
+    x = np.array([-2.5, -1.0, -0.3, 0.0, 0.05, 0.3, 1.0, 2.5, 5.0])
+    u = beta * np.abs(x)
+    want = {
+        "displacement": P * beta / (2 * k) * np.exp(-u) * (np.cos(u) + np.sin(u)),
+        "moment": P / (4 * beta) * np.exp(-u) * (np.cos(u) - np.sin(u)),
+        "ballast_force": P * beta / 2 * np.exp(-u) * (np.cos(u) + np.sin(u)),
+        "pad_force": P * beta / 2 * np.exp(-u) * (np.cos(u) + np.sin(u)),
+    }
+    for quantity, w in want.items():
+        got = steady_response(TRACK, 0.0, x, quantity, P)
+        np.testing.assert_allclose(got, w, rtol=0, atol=1e-10 * np.abs(w).max(), err_msg=quantity)
+    xs = x[x != 0]
+    us = beta * np.abs(xs)
+    shear = -np.sign(xs) * P / 2 * np.exp(-us) * np.cos(us)
+    np.testing.assert_allclose(steady_response(TRACK, 0.0, xs, "shear", P), shear, rtol=0, atol=1e-10 * P)
+    # the sleeper sits on the ballast, under the pad: it moves by kp / (kp + kb) of the rail
+    ratio = TRACK.pad_stiffness / (TRACK.pad_stiffness + TRACK.ballast_stiffness)
+    np.testing.assert_allclose(steady_response(TRACK, 0.0, x, "sleeper_displacement", P), ratio * want["displacement"],
+                               rtol=0, atol=1e-10 * want["displacement"].max())  # fmt: skip
+
+
+def _moving_frame_ode(track, speed, s, load):
+    """The steady state in the frame s = x - V t riding with the load, solved in real space (Frýba 1999, Ch. 8):
+    the rail and sleeper equations with d/dt = -V d/ds are y' = A y for y = (W, W', W'', W''', Ws, Ws');
+    on each side of the load the solution is the modes that decay away from it, joined at s = 0 by the jump
+    EI [W'''] = P. No wavenumber integral, no residues."""
+    EI, m, ms = track.bending_stiffness, track.rail_mass, track.sleeper_mass
+    kp, cp, kb, cb, V = track.pad_stiffness, track.pad_damping, track.ballast_stiffness, track.ballast_damping, speed
+    A = np.zeros((6, 6))
+    A[0, 1] = A[1, 2] = A[2, 3] = A[4, 5] = 1.0
+    # EI W'''' = -m V^2 W'' + cp V (W' - Ws') - kp (W - Ws)
+    A[3, [0, 1, 2, 4, 5]] = np.array([-kp, cp * V, -m * V**2, kp, -cp * V]) / EI
+    # ms V^2 Ws'' = cb V Ws' - kb Ws + cp V (Ws' - W') - kp (Ws - W)
+    A[5, [0, 1, 4, 5]] = np.array([kp, -cp * V, -kb - kp, cb * V + cp * V]) / (ms * V**2)
+    lam, vec = np.linalg.eig(A)
+    ahead, behind = lam.real < 0, lam.real > 0
+    assert ahead.sum() + behind.sum() == 6  # two decay ahead, four behind: the sleeper's own modes trail
+    jump = np.zeros(6)
+    jump[3] = load / EI
+    coef = np.linalg.solve(np.hstack([vec[:, ahead], -vec[:, behind]]), jump)
+    a, b = coef[: ahead.sum()], coef[ahead.sum() :]
+    y = np.array([
+        (vec[:, ahead] @ (a * np.exp(lam[ahead] * si))) if si > 0 else (vec[:, behind] @ (b * np.exp(lam[behind] * si)))
+        for si in s
+    ]).real  # fmt: skip
+    W, W1, W2, W3, Ws, Ws1 = y.T
+    return {
+        "displacement": W,
+        "moment": -EI * W2,
+        "shear": -EI * W3,
+        "sleeper_displacement": Ws,
+        "pad_force": kp * (W - Ws) - cp * V * (W1 - Ws1),
+        "ballast_force": kb * Ws - cb * V * Ws1,
+    }
+
+
+@pytest.mark.parametrize("speed_kmh", [60.0, 120.0, 300.0])
+def test_at_speed_it_is_the_moving_frame_ode_and_the_deflection_lags(speed_kmh):
+    """The residues against the real-space solution of the same equations (above), every quantity, ahead of and
+    behind the load, to 1e-8 of its largest value (both are exact; 1e-8 leaves room for the ODE's eigenvectors,
+    whose matrix spans 1e-2 .. 1e9). With the track's damping the deflection's peak lies behind the load, and
+    further behind at a higher speed (Frýba 1999, Ch. 8: the lag of a damped foundation)."""
+    V = speed_kmh / 3.6
+    s = np.array([-4.0, -1.5, -0.6, -0.2, -0.01, 0.01, 0.2, 0.6, 1.5, 4.0])
+    want = _moving_frame_ode(TRACK, V, s, P)
+    for quantity, w in want.items():
+        got = steady_response(TRACK, V, s, quantity, P)
+        np.testing.assert_allclose(got, w, rtol=0, atol=1e-8 * np.abs(w).max(), err_msg=quantity)
+    grid = np.linspace(-0.3, 0.3, 601)
+    peak = grid[np.argmax(steady_response(TRACK, V, grid, "displacement", P))]
+    slow = grid[np.argmax(steady_response(TRACK, V / 2, grid, "displacement", P))]
+    assert peak < slow < 0.0
+
+
+@pytest.mark.parametrize("speed_kmh", [0.0, 120.0])
+def test_the_foundation_carries_the_whole_load(speed_kmh):
+    """Vertical equilibrium: in the steady state the rail's and sleeper's inertia and damping integrate to zero
+    along the track, so the pad forces and the ballast forces each add up to the load. Trapezoid over +-30 m at
+    2 mm (the response decays as exp(-beta |x|), beta ~ 1.2 /m): to 1e-6 of the load."""
+    x = np.linspace(-30.0, 30.0, 30001)
+    for quantity in ("pad_force", "ballast_force"):
+        total = np.trapezoid(steady_response(TRACK, speed_kmh / 3.6, x, quantity, P), x)
+        assert total == pytest.approx(P, rel=1e-6), quantity
+
+
+def test_loads_riding_together_add():
+    """Two wheels' static loads 5.40 m apart (the two-axle presets' wheelbase): the response at any point is the
+    sum of each load's alone (linearity), and far from both loads it vanishes."""
+    at = np.array([-3.0, 0.0, 1.2, 2.7, 5.4, 9.0])
+    both = static_loads_response(TRACK, 20.0, [P, 0.8 * P], [0.0, -5.4], at, "moment")
+    one = steady_response(TRACK, 20.0, at, "moment", P) + steady_response(TRACK, 20.0, at + 5.4, "moment", 0.8 * P)
+    np.testing.assert_allclose(both, one, rtol=1e-12, atol=0)
+    far = static_loads_response(TRACK, 20.0, [P, P], [0.0, -5.4], [40.0], "displacement")
+    assert abs(far[0]) < 1e-12 * steady_response(TRACK, 20.0, [0.0], "displacement", P)[0]
+
+
+@pytest.mark.parametrize(
+    ("call", "needle"),
+    [
+        (lambda: steady_response(TRACK, 10.0, [0.0], "shear"), "shear force jumps by the load"),
+        (lambda: steady_response(TRACK, 10.0, [1.0], "stress"), "track quantity 'stress' is not one of"),
+        (lambda: steady_response(TRACK, -1.0, [1.0], "moment"), "speed = -1.0 m/s"),
+        (lambda: static_loads_response(TRACK, 1.0, [P], [0.0, 1.0], [1.0], "moment"), "1 loads at 2 positions"),
+    ],
+)
+def test_bad_requests_are_one_line_errors(call, needle):
+    with pytest.raises(ParameterError, match=needle):
+        call()

@@ -324,9 +324,14 @@ def _propagator(
     return wk, phi, y0
 
 
+#: the quantities whose time-domain responses :func:`response_histories` and :func:`green_function` give,
+#: and each one's factor on a wavenumber's rail displacement: the moment -EI w'' is EI k^2 of it
+KERNEL_QUANTITIES = ("displacement", "moment")
+
+
 def response_histories(
     track: Track, speed: float, dt: float, n_steps: int, n_nodes: int = 768, k_max: float = 300.0, block: int = 200,
-    offset: float = 0.0,
+    offset: float = 0.0, quantity: str = "displacement",
 ) -> tuple[FloatArray, FloatArray, FloatArray]:  # fmt: skip
     """Impulse, step and ramp responses at the moving contact point (or at ``offset`` from it [m]) on
     t = 0, dt, ..., n_steps dt.
@@ -338,24 +343,33 @@ def response_histories(
 
     At an offset d the response is ``(1/pi) int_0^inf cos(k (V t + d)) h_k(t) dk``: the same modes, each
     weighted by ``exp(i k d)``, on the nodes of :func:`offset_nodes` up to ``min(k_max, OFFSET_K_MAX)``,
-    summed over chunks of ``n_nodes`` of them.
+    summed over chunks of ``n_nodes`` of them. The rail's bending moment (``quantity="moment"``) weights each
+    wavenumber by ``EI k^2`` more: its ramp response still decays as k^-2, as the displacement's does.
 
     Returns
     -------
-    g : impulse response [m/(N s)]
-    S : step response [m/N]
-    R : ramp response, int_0^t S [m s/N]
+    g : impulse response [m/(N s)] (moment: [N m/(N s)])
+    S : step response [m/N] (moment: [N m/N])
+    R : ramp response, int_0^t S [m s/N] (moment: [N m s/N])
     """
+    if quantity not in KERNEL_QUANTITIES:
+        raise ParameterError(
+            f"track quantity {quantity!r} has no time-domain kernel; known: {', '.join(KERNEL_QUANTITIES)}"
+        )
+
+    def factor(k: FloatArray) -> FloatArray:
+        return track.bending_stiffness * k**2 if quantity == "moment" else np.ones_like(k)
+
     if offset == 0.0:
-        wk, phi, y0 = modal_propagator(track, speed, dt, n_nodes, k_max)
-        out = _histories(wk, phi, y0, n_steps, block)
+        k, wk = wavenumber_nodes(track, n_nodes, k_max)
+        out = _histories(*_propagator(track, speed, dt, k, wk * factor(k)), n_steps, block)
     else:
         k, w = offset_nodes(abs(offset) + speed * n_steps * dt, min(k_max, OFFSET_K_MAX))
         out = np.zeros((n_steps + 1, 3))
         for c in range(0, k.size, n_nodes):
             kc = k[c : c + n_nodes]
-            out += _histories(*_propagator(track, speed, dt, kc, w[c : c + n_nodes] * np.exp(1j * kc * offset)),
-                              n_steps, block)  # fmt: skip
+            wc = w[c : c + n_nodes] * factor(kc) * np.exp(1j * kc * offset)
+            out += _histories(*_propagator(track, speed, dt, kc, wc), n_steps, block)
     return out[:, 0], out[:, 1], out[:, 2]
 
 
@@ -403,6 +417,8 @@ class GreenFunction:
     step : step response S(j dt) [m/N], j = 0..M
     quasi_static : compliance of the rail beyond the largest wavenumber, included in ``weights[0]`` [m/N]
     offset : where the rail is read, riding with the load (0: under it) [m]
+    quantity : what the weights give (:data:`KERNEL_QUANTITIES`): the rail's displacement [m/N] or bending
+        moment [N m/N]
     """
 
     speed: float
@@ -411,6 +427,7 @@ class GreenFunction:
     step: FloatArray
     quasi_static: float
     offset: float = 0.0
+    quantity: str = "displacement"
 
     @property
     def memory(self) -> float:
@@ -425,7 +442,7 @@ class GreenFunction:
 
 def green_function(
     track: Track, speed: float, dt: float, memory: float = 0.1, n_nodes: int = 768, k_max: float = 300.0,
-    offset: float = 0.0,
+    offset: float = 0.0, quantity: str = "displacement",
 ) -> GreenFunction:  # fmt: skip
     """Convolution weights of the track at the moving contact point (or at ``offset`` from it: the response
     under one wheel to the force of another riding ``-offset`` ahead of it) for a piecewise-linear force.
@@ -434,7 +451,10 @@ def green_function(
     R the ramp response (R = 0 for t <= 0). Wavenumbers above ``k_max`` add the quasi-static
     compliance ``(1/pi) int_{k_max}^inf dk / (EI k^4) = 1 / (3 pi EI k_max^3)`` to ``c_0``; at an offset d
     their part is ``(1/pi) int_{k_max}^inf cos(k d) dk / (EI k^4)``, below ``1 / (pi EI k_max^4 |d|)``
-    (1e-18 m/N at 1 m for UIC 60 rail), and left out.
+    (1e-18 m/N at 1 m for UIC 60 rail), and left out. For the rail's bending moment (``quantity="moment"``,
+    weights in [N m/N]) the wavenumbers above k_max add ``(1/pi) int_{k_max}^inf dk / k^2 = 1 / (pi k_max)``
+    under the load (0.5 % of the static moment for the preset track at 300 rad/m: not negligible, so kept),
+    and at an offset below ``1 / (pi k_max^2 |d|)``, left out.
 
     Parameters
     ----------
@@ -448,14 +468,16 @@ def green_function(
 
     n = int(round(memory / dt))
     with threadpool_limits(limits=1, user_api="blas"):  # small matrices: threads only add overhead
-        g, S, R = response_histories(track, speed, dt, n + 1, n_nodes, k_max, offset=offset)
+        g, S, R = response_histories(track, speed, dt, n + 1, n_nodes, k_max, offset=offset, quantity=quantity)
     Rm = np.concatenate([[0.0], R])  # R at -dt, 0, dt, ...
     weights = (Rm[2:] - 2 * Rm[1:-1] + Rm[:-2]) / dt
-    q = 1.0 / (3 * np.pi * track.bending_stiffness * k_max**3) if offset == 0.0 else 0.0
+    q = 0.0
+    if offset == 0.0:
+        q = 1.0 / (np.pi * k_max) if quantity == "moment" else 1.0 / (3 * np.pi * track.bending_stiffness * k_max**3)
     weights = weights[: n + 1].copy()
     weights[0] += q
     return GreenFunction(speed=float(speed), dt=float(dt), weights=weights, step=S[: n + 1] + q, quasi_static=q,
-                         offset=float(offset))  # fmt: skip
+                         offset=float(offset), quantity=quantity)  # fmt: skip
 
 
 def track_green_function(track: Track, speed: float, settings: SolverSettings, offset: float = 0.0) -> GreenFunction:

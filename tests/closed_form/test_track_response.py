@@ -135,3 +135,27 @@ def test_loads_riding_together_add():
 def test_bad_requests_are_one_line_errors(call, needle):
     with pytest.raises(ParameterError, match=needle):
         call()
+
+
+@pytest.mark.parametrize("speed_kmh", [0.0, 120.0])
+def test_the_moment_kernel_is_the_moment_receptance_in_time(speed_kmh):
+    """The rail's bending moment under a moving load in the time domain (track.green_function, quantity
+    "moment": each wavenumber's ramp response weighted by EI k^2, and 1/(pi k_max) for the wavenumbers beyond
+    k_max) against the residues of the same quantity in the frequency domain. Its weights add up to the steady
+    moment under a constant load, to 1e-6 (measured 5e-9; without the part beyond k_max it would be 0.5 % off);
+    their Fourier transform is the moment receptance within the hat interpolation's (Omega dt)^2 / 12 = 1.6e-4
+    at 700 Hz, as the displacement's is (test_track.py)."""
+    from wheelflat import track as T
+
+    V = speed_kmh / 3.6
+    G = T.green_function(TRACK, V, 1e-5, quantity="moment")
+    assert G.quantity == "moment" and G.quasi_static == pytest.approx(1 / (np.pi * 300.0))
+    steady = T.moving_frame_response(TRACK, V, 0.0, 0.0, "moment").real
+    assert G.static_compliance == pytest.approx(steady, rel=1e-6)
+    t = np.arange(G.weights.size) * G.dt
+    for f in (10.0, 50.0, 100.0, 300.0, 700.0):
+        om = 2 * np.pi * f
+        ft = np.sum(G.weights * np.exp(-1j * om * t))
+        assert abs(ft / T.moving_frame_response(TRACK, V, om, 0.0, "moment") - 1) < 3e-4
+    with pytest.raises(ParameterError, match="'shear' has no time-domain kernel"):
+        T.green_function(TRACK, V, 1e-5, memory=0.001, quantity="shear")

@@ -480,8 +480,11 @@ def green_function(
                          offset=float(offset), quantity=quantity)  # fmt: skip
 
 
-def track_green_function(track: Track, speed: float, settings: SolverSettings, offset: float = 0.0) -> GreenFunction:
+def track_green_function(
+    track: Track, speed: float, settings: SolverSettings, offset: float = 0.0, quantity: str = "displacement"
+) -> GreenFunction:
     """The track Green's function for these solver settings (dt, ``solver.memory``, the wavenumber integral's
-    nodes and upper end), under the load (``offset`` 0) or ``offset`` [m] ahead of it."""
+    nodes and upper end), under the load (``offset`` 0) or ``offset`` [m] ahead of it, of the rail's
+    displacement or bending moment (``quantity``)."""
     return green_function(track, speed, settings.dt, settings.memory, n_nodes=settings.wavenumbers,
-                          k_max=settings.max_wavenumber, offset=offset)  # fmt: skip
+                          k_max=settings.max_wavenumber, offset=offset, quantity=quantity)  # fmt: skip

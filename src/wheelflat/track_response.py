@@ -1,8 +1,9 @@
 """What the track feels of loads riding along it, at any distance from them: the rail's displacement, bending
 moment and shear force, the sleeper's displacement, and the forces in the pad and the ballast (issue 16).
 
-This first part is the steady response to constant loads riding at the speed V: the static loads of the
-wheels as they move, the part of a rail instrument's reading that the flat does not make. Each quantity is a
+The steady response to constant loads riding at the speed V is the static loads of the wheels as they move,
+the part of a rail instrument's reading that the flat does not make; :func:`rail_moment_under_wheels` adds
+the part that the dynamic contact forces of a run make. Each quantity is a
 wavenumber integral in the frame moving with the load, closed by residues
 (:func:`wheelflat.track.moving_frame_response`); at V = 0 they are Hetényi's beam on an elastic foundation,
 with the pad and the ballast in series as its foundation modulus.
@@ -22,12 +23,16 @@ L. Frýba, *Vibration of Solids and Structures under Moving Loads*, 3rd ed., Tho
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .params import ParameterError, Track
-from .track import RESPONSES, moving_frame_response
+from .track import RESPONSES, moving_frame_response, track_green_function
+
+if TYPE_CHECKING:
+    from .results import Result
 
 
 def steady_response(track: Track, speed: float, offsets: ArrayLike, quantity: str, load: float = 1.0) -> NDArray:
@@ -56,6 +61,34 @@ def static_loads_response(
         (steady_response(track, speed, x - p, quantity, q) for q, p in zip(loads, positions, strict=True)),
         start=np.zeros(np.shape(x)),
     )
+
+
+def rail_moment_under_wheels(result: Result) -> NDArray:
+    """The rail's bending moment under each wheel during a run, as a strain gauge riding with the wheel reads it:
+    ``M[w, i]`` at each step [N m], wheel 1 leading.
+
+    The total: the wheels' static loads riding at V (:func:`static_loads_response`) plus every wheel's dynamic
+    contact force convolved with the moment kernel of the pair (:func:`wheelflat.track.green_function`,
+    ``quantity="moment"``, at the pair's distance, with the run's solver settings), the same linear track the
+    run's rail displacement comes from. Needs the run's series (not a ``metrics_only`` one).
+    """
+    from scipy.signal import fftconvolve
+
+    from .system import pair_offsets, wheel_positions
+
+    if not result.series:
+        raise ParameterError("the rail's moment needs the run's contact forces: run it without metrics_only")
+    dQ = np.atleast_2d(result.series["dQ"])
+    wagon, V = result.wagon, result.speed
+    x = wheel_positions(wagon)
+    loads = [wagon.static_load] * len(x)
+    out = np.array([static_loads_response(result.track, V, loads, x, [xa], "moment")[0] for xa in x])[:, None]
+    out = out + np.zeros_like(dQ)
+    for a, row in enumerate(pair_offsets(wagon)):
+        for b, d in enumerate(row):
+            weights = track_green_function(result.track, V, result.settings, d, "moment").weights
+            out[a] += fftconvolve(dQ[b], weights)[: dQ.shape[1]]
+    return out
 
 
 def _check(quantity: str, speed: float) -> None:

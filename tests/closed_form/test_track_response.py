@@ -159,3 +159,28 @@ def test_the_moment_kernel_is_the_moment_receptance_in_time(speed_kmh):
         assert abs(ft / T.moving_frame_response(TRACK, V, om, 0.0, "moment") - 1) < 3e-4
     with pytest.raises(ParameterError, match="'shear' has no time-domain kernel"):
         T.green_function(TRACK, V, 1e-5, memory=0.001, quantity="shear")
+
+
+def test_the_moment_under_the_wheel_is_its_static_part_plus_the_convolved_dynamic_force():
+    """rail_moment_under_wheels on a run (the loaded quarter wagon, the default flat, 120 km/h): before any
+    dynamic force it is the static load's steady moment (20.7 kN m for the preset track, P / (4 beta) at rest
+    plus 0.16 % from the speed); at any step it is that plus the direct convolution of the dynamic force with
+    the moment kernel (the FFT convolution's round-off, 1e-9 of the peak); a metrics-only run is refused."""
+    import wheelflat
+    from wheelflat.track import track_green_function
+    from wheelflat.track_response import rail_moment_under_wheels
+
+    r = wheelflat.simulate(wagon="esx-loaded", speed_kmh=120, revolutions=0.6)
+    M = rail_moment_under_wheels(r)
+    static = steady_response(TRACK, r.speed, [0.0], "moment", r.wagon.static_load)[0]
+    assert M.shape == (1, r.series["t"].size) and M[0, 0] == pytest.approx(static, rel=1e-12)
+    c = track_green_function(TRACK, r.speed, r.settings, 0.0, "moment").weights
+    dQ = r.series["dQ"]
+    for i in (10, 5000, int(np.argmax(dQ)), dQ.size - 1):
+        m = min(i + 1, c.size)
+        direct = static + np.dot(c[:m], dQ[i::-1][:m])
+        assert M[0, i] == pytest.approx(direct, abs=1e-9 * M.max())
+    assert M.max() > 1.2 * static  # the impact bends the rail
+    with pytest.raises(ParameterError, match="needs the run's contact forces"):
+        rail_moment_under_wheels(wheelflat.simulate(wagon="esx-loaded", speed_kmh=120, revolutions=0.6,
+                                                    metrics_only=True))  # fmt: skip

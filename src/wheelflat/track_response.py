@@ -22,13 +22,14 @@ L. Frýba, *Vibration of Solids and Structures under Moving Loads*, 3rd ed., Tho
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .params import ParameterError, Track
+from .params import ParameterError, SolverSettings, Track
 from .track import RESPONSES, moving_frame_response, track_green_function
 
 if TYPE_CHECKING:
@@ -74,6 +75,7 @@ def rail_moment_under_wheels(result: Result) -> NDArray:
     """
     from scipy.signal import fftconvolve
 
+    from .kernel import kernel_settings
     from .system import pair_offsets, wheel_positions
 
     if not result.series:
@@ -86,9 +88,17 @@ def rail_moment_under_wheels(result: Result) -> NDArray:
     out = out + np.zeros_like(dQ)
     for a, row in enumerate(pair_offsets(wagon)):
         for b, d in enumerate(row):
-            weights = track_green_function(result.track, V, result.settings, d, "moment").weights
+            weights = _moment_weights(result.track, V, kernel_settings(result.settings), d)
             out[a] += fftconvolve(dQ[b], weights)[: dQ.shape[1]]
     return out
+
+
+@functools.lru_cache(maxsize=64)
+def _moment_weights(track: Track, speed: float, settings: SolverSettings, offset: float) -> NDArray:
+    """The moment kernel's weights for these kernel settings, made once per process (read only)."""
+    weights = track_green_function(track, speed, settings, offset, "moment").weights
+    weights.setflags(write=False)
+    return weights
 
 
 def _check(quantity: str, speed: float) -> None:

@@ -73,8 +73,6 @@ def rail_moment_under_wheels(result: Result) -> NDArray:
     ``quantity="moment"``, at the pair's distance, with the run's solver settings), the same linear track the
     run's rail displacement comes from. Needs the run's series (not a ``metrics_only`` one).
     """
-    from scipy.signal import fftconvolve
-
     from .kernel import kernel_settings
     from .system import pair_offsets, wheel_positions
 
@@ -89,16 +87,90 @@ def rail_moment_under_wheels(result: Result) -> NDArray:
     for a, row in enumerate(pair_offsets(wagon)):
         for b, d in enumerate(row):
             weights = _moment_weights(result.track, V, kernel_settings(result.settings), d)
-            out[a] += fftconvolve(dQ[b], weights)[: dQ.shape[1]]
+            out[a] += _convolved(dQ[b], weights)
     return out
+
+
+def _convolved(x: NDArray, weights: NDArray) -> NDArray:
+    """``sum_j weights[j] x[i - j]`` for each i of x, by FFT (numpy's: scipy.signal costs a second to import)."""
+    n = 1 << int(np.ceil(np.log2(x.size + weights.size - 1)))
+    return np.fft.irfft(np.fft.rfft(x, n) * np.fft.rfft(weights, n), n)[: x.size]
+
+
+#: the moment kernel's check on loading from the disk cache: its static sum and its transfer function at
+#: CHECK_FREQUENCIES against the residues, within this of the load point's static moment (measured: 5e-9
+#: under the load, 1.6e-5 at 2 m, where the quadrature's end at 160 rad/m leaves 1 / (pi k_max^2 d))
+MOMENT_TOLERANCE = 1e-4
+CHECK_FREQUENCIES = (50.0, 300.0)  # [Hz]
+MOMENT_KERNEL_VERSION = 1
 
 
 @functools.lru_cache(maxsize=64)
 def _moment_weights(track: Track, speed: float, settings: SolverSettings, offset: float) -> NDArray:
-    """The moment kernel's weights for these kernel settings, made once per process (read only)."""
-    weights = track_green_function(track, speed, settings, offset, "moment").weights
+    """The moment kernel's weights for these kernel settings, made once per process (read only) and kept in
+    the disk cache beside the track kernels (:func:`wheelflat.kernel.cache_dir`; WHEELFLAT_CACHE_DIR=off:
+    not at all), checked when loaded (:func:`_check_moment_weights`): a cache may make a run faster, never
+    different."""
+    import hashlib
+    import json
+    import os
+    import warnings
+
+    from .kernel import cache_dir
+
+    doc = {"version": MOMENT_KERNEL_VERSION, "track": track.to_dict() | {"name": "", "source": ""},
+           "speed": float(speed).hex(), "dt": float(settings.dt).hex(), "memory": float(settings.memory).hex(),
+           "wavenumbers": settings.wavenumbers, "max_wavenumber": float(settings.max_wavenumber).hex(),
+           "offset": float(offset).hex(), "quantity": "moment"}  # fmt: skip
+    key = hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:32]
+    use_disk = os.environ.get("WHEELFLAT_CACHE_DIR", "").lower() != "off"
+    path = cache_dir() / f"moment-{key}.npz"
+    weights = None
+    if use_disk and path.exists():
+        try:
+            with np.load(path) as entry:
+                stored = np.array(entry["weights"], dtype=float)
+                if str(entry["key"]) != key or str(entry["digest"]) != hashlib.sha256(stored.tobytes()).hexdigest():
+                    raise ValueError("its key or digest is not its own")
+            _check_moment_weights(stored, track, speed, settings, offset)
+            weights = stored
+        except Exception as e:  # whatever is wrong with the entry, the answer comes from a fresh computation
+            warnings.warn(f"moment kernel cache entry {path} is not valid ({e}); computed again", stacklevel=2)
+    if weights is None:
+        weights = track_green_function(track, speed, settings, offset, "moment").weights
+        try:  # written only where a later load can be checked: a memory too short to reach the static moment
+            _check_moment_weights(weights, track, speed, settings, offset)  # is computed afresh each time
+            checkable = True
+        except ValueError:
+            checkable = False
+        if use_disk and checkable:
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp.npz")
+                np.savez(tmp, key=np.array(key), weights=weights,
+                         digest=np.array(hashlib.sha256(weights.tobytes()).hexdigest()))  # fmt: skip
+                os.replace(tmp, path)
+            except OSError:
+                pass  # a read-only cache is not an error
     weights.setflags(write=False)
     return weights
+
+
+def _check_moment_weights(
+    weights: NDArray, track: Track, speed: float, settings: SolverSettings, offset: float
+) -> None:
+    """Raise ValueError unless ``weights`` are the moment kernel's: their length, their static sum and their
+    transfer function against the residues of the same quantity (an independent method)."""
+    if weights.shape != (int(round(settings.memory / settings.dt)) + 1,) or not np.all(np.isfinite(weights)):
+        raise ValueError("its weights have another length, or are not finite")
+    scale = abs(float(moving_frame_response(track, speed, 0.0, 0.0, "moment").real))
+    t = np.arange(weights.size) * settings.dt
+    for f in (0.0, *CHECK_FREQUENCIES):
+        om = 2 * np.pi * f
+        got = np.sum(weights * np.exp(-1j * om * t))
+        want = moving_frame_response(track, speed, om, offset, "moment")
+        if not abs(got - want) < MOMENT_TOLERANCE * scale:
+            raise ValueError(f"its transfer function at {f:g} Hz is {abs(got - want) / scale:.2g} off the residues")
 
 
 def _check(quantity: str, speed: float) -> None:

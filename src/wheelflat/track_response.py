@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .params import ParameterError, SolverSettings, Track
-from .track import RESPONSES, moving_frame_response, track_green_function
+from .track import moving_frame_response, track_green_function
 
 if TYPE_CHECKING:
     from .results import Result
@@ -42,7 +42,7 @@ def steady_response(track: Track, speed: float, offsets: ArrayLike, quantity: st
     Returns the real response at each offset, in the unit of :data:`wheelflat.track.RESPONSES` times N:
     displacements [m], moment [N m], shear [N], pad and ballast forces [N/m].
     """
-    _check(quantity, speed)
+    _check_speed(speed)  # the quantity is moving_frame_response's to check
     d = np.asarray(offsets, dtype=float)
     return np.asarray(moving_frame_response(track, speed, 0.0, d, quantity).real * load)
 
@@ -173,8 +173,6 @@ def _check_moment_weights(
             raise ValueError(f"its transfer function at {f:g} Hz is {abs(got - want) / scale:.2g} off the residues")
 
 
-def _check(quantity: str, speed: float) -> None:
-    if quantity not in RESPONSES:
-        raise ParameterError(f"track quantity {quantity!r} is not one of {', '.join(RESPONSES)}")
+def _check_speed(speed: float) -> None:
     if not (np.isfinite(speed) and speed >= 0):
         raise ParameterError(f"speed = {speed!r} m/s: a speed is finite and not negative")

@@ -189,11 +189,12 @@ def check_cribs(cribs: int, name: str = "cribs") -> None:
 
 
 def wild_readings(
-    result: Result, first_crib: float, cribs: int = 4, gauge_spacing: float = GAUGE_SPACING
+    result: Result, first_crib: float, cribs: int = 4, gauge_spacing: float = GAUGE_SPACING, every: int = 1
 ) -> tuple[list[float], float, NDArray]:
-    """What the cribs of :func:`wild`'s detector read through the run, at every step: ``(centres [m],
-    calibration [-], readings [N])``, ``readings[c, i]`` the calibrated difference of the shear forces at crib
-    c's two bridges, ``calibration (S(x_c - g/2) - S(x_c + g/2))``: a wheel's force while it is between them."""
+    """What the cribs of :func:`wild`'s detector read through the run, at every ``every``-th step (every step by
+    default): ``(centres [m], calibration [-], readings [N])``, ``readings[c, k]`` the calibrated difference of
+    the shear forces at crib c's two bridges at step ``k * every``, ``calibration (S(x_c - g/2) - S(x_c +
+    g/2))``: a wheel's force while it is between them."""
     from .track_points import point_histories
     from .track_response import steady_response
 
@@ -207,7 +208,7 @@ def wild_readings(
     half = 0.5 * gauge_spacing
     centres = [round(first_crib + i * a, 12) for i in range(cribs)]  # without the round-off of the sum
     gauges = [x + s for x in centres for s in (-half, half)]
-    shear = point_histories(result, gauges, ("shear",))["shear"]
+    shear = point_histories(result, gauges, ("shear",), every)["shear"]
     # a static load rolled over the crib reads most with the wheel at either bridge: S(-g) - S(0+)
     static = steady_response(result.track, 0.0, [-gauge_spacing, 1e-12], "shear")
     calibration = 1.0 / float(static[0] - static[1])

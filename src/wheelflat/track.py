@@ -163,11 +163,13 @@ def residue_sum(roots: NDArray[np.complex128], terms: NDArray[np.complex128], of
     """``(1/2 pi) int exp(i k d) num/den dk`` at each offset d from the poles ``roots`` and their residues
     ``terms``: ``i sum Res exp(i k d)`` over the upper half-plane for d >= 0, ``-i sum`` over the lower for
     d < 0 (the other side's exponentials would overflow)."""
-    d = offsets[:, None]
-    upper = d >= 0
-    side = np.where(upper, roots.imag > 0, roots.imag < 0)
-    decaying = np.exp(1j * np.where(side, roots, 0.0) * d)
-    return np.asarray(np.where(upper[:, 0], 1j, -1j) * np.sum(np.where(side, terms * decaying, 0.0), axis=1))
+    out = np.empty(offsets.shape, dtype=complex)
+    for ahead, sign in ((True, 1j), (False, -1j)):
+        at = offsets >= 0 if ahead else offsets < 0
+        poles = roots.imag > 0 if ahead else roots.imag < 0  # each side's decaying exponentials alone
+        decaying = np.exp((1j * roots[poles])[None, :] * offsets[at][:, None])
+        out[at] = sign * np.sum(terms[poles] * decaying, axis=1)
+    return out
 
 
 def _pad(a: NDArray[np.complex128], n: int) -> NDArray[np.complex128]:

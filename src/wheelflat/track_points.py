@@ -15,9 +15,16 @@ over a uniform grid of wavenumbers by an FFT, gives the kernel on a uniform grid
 by linear interpolation between the grid's distances, each side of the wheel apart (the shear jumps there by the
 force). The dynamic response is kept within :data:`REACH` of each wheel.
 
-Cost: the kernels of one (track, speed, dt, memory) take about 2.5 s a quantity to make, kept in memory, not on
-disk; a run's points then cost about a second each quantity, all points together (a convolution per distance
-of the grid that a point passes, by FFT).
+A reading sums the force's history through its distance's kernel, which changes every step: the kernels are
+split (:func:`split_table`, :mod:`wheelflat.point_memory`) into exact near weights over 15 ms and a dozen
+tail shapes that all distances share, so that a reading costs the near span's lags, and readings every few
+steps (a signal's rate) cost that much less. :func:`reference_histories` convolves the whole kernels, the
+check of the split.
+
+Cost: the kernels of one (track, speed, dt, memory) take about 1.7 s a quantity to make and split, kept in
+memory, not on disk; a run's points then cost about 6 ms each quantity and point at every step of a
+two-revolution run at 120 km/h, and 15 ms each quantity for the tail shapes' convolutions
+(``python benchmarks/bench_points.py``).
 """
 
 from __future__ import annotations
@@ -32,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 from .params import ParameterError, SolverSettings, Track
 
 if TYPE_CHECKING:
+    from .point_memory import SplitKernels
     from .results import Result
     from .scenario import Scenario
 
@@ -166,9 +174,75 @@ def check_points(at: ArrayLike, scenario: Scenario, settings: SolverSettings, na
     return x0
 
 
-def point_histories(result: Result, at: ArrayLike, quantities: Sequence[str] = POINT_QUANTITIES) -> dict[str, NDArray]:
-    """Each quantity's history at the track positions ``at`` [m] through the run: ``out[q][p, i]`` at each step,
-    in the unit of :data:`wheelflat.track.RESPONSES` times N (module docstring). Needs the run's series."""
+@functools.lru_cache(maxsize=8)  # 7 MB each at the default dt: the near weights of both sides
+def split_table(track: Track, speed: float, settings: SolverSettings, quantity: str) -> SplitKernels:
+    """:func:`offset_table`'s kernels, behind then ahead (rows ``0 .. REACH / SPACING`` behind, the rest ahead),
+    split into near weights and tail shapes shared by both sides (:mod:`wheelflat.point_memory`)."""
+    from .point_memory import split_kernels
+
+    _, _, behind, ahead = offset_table(track, speed, settings, quantity)
+    with _one_blas_thread():
+        return split_kernels(np.vstack([behind, ahead]), settings.dt)
+
+
+def _one_blas_thread() -> Any:
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+def point_histories(
+    result: Result, at: ArrayLike, quantities: Sequence[str] = POINT_QUANTITIES, every: int = 1
+) -> dict[str, NDArray]:
+    """Each quantity's history at the track positions ``at`` [m] through the run: ``out[q][p, k]`` at the steps
+    ``k * every`` (every step by default), in the unit of :data:`wheelflat.track.RESPONSES` times N (module
+    docstring). Needs the run's series.
+
+    Each reading is the static loads' shape at the point's distance from each wheel, plus each wheel's force
+    through the kernels of :func:`split_table` (within :attr:`wheelflat.point_memory.SplitKernels.bound` times
+    the largest force of :func:`reference_histories`, which convolves the whole kernels): a reading costs the
+    near span's lags, so readings at every ``every``-th step cost that much less."""
+    from .kernel import kernel_settings
+    from .point_memory import side_readings
+    from .track_response import convolved_rows, spectra_of, steady_response
+
+    if not result.series:
+        raise ParameterError("a point's readings need the run's contact forces: run it without metrics_only")
+    if not (isinstance(every, int | np.integer) and every >= 1):
+        raise ParameterError(f"every = {every!r}: readings are taken every whole number of steps, 1 or more")
+    x0 = check_points(at, result.scenario, result.settings)
+    dQ = np.atleast_2d(result.series["dQ"])
+    steps = np.arange(0, dQ.shape[1], every)
+    xw = wheel_tracks(result)[:, steps]
+    settings = kernel_settings(result.settings)
+    spectra = spectra_of(dQ, int(round(settings.memory / settings.dt)) + 1)  # each wheel's force, once
+    out = {}
+    for q in quantities:
+        total = np.zeros((x0.size, steps.size))
+        table = offset_table(result.track, result.speed, settings, q)
+        split = split_table(result.track, result.speed, settings, q)
+        assert split.near.shape[0] == table[0].size + table[1].size, "split_table's cache is not the table's"
+        for b in range(xw.shape[0]):
+            xi = _distances(x0[:, None] - xw[b][None, :], q)  # [point, reading]
+            total += steady_response(result.track, result.speed, xi, q, result.wagon.static_load)
+            force = np.ascontiguousarray(dQ[b, ::-1])
+            # each tail shape convolved with the wheel's force, once for all points
+            tails = np.ascontiguousarray(convolved_rows(spectra[b], split.tails, dQ.shape[1])[:, steps])
+            for grid, _, side in _sides(xi, table):
+                first_row = 0 if grid[0] < 0 else table[0].size  # split's rows: behind, then ahead
+                side_readings(force, split.near, split.coefficients, tails, first_row, grid.size, float(grid[0]),
+                              SPACING, xi, side, steps, total)  # fmt: skip
+        out[q] = total
+    return out
+
+
+def reference_histories(
+    result: Result, at: ArrayLike, quantities: Sequence[str] = POINT_QUANTITIES
+) -> dict[str, NDArray]:
+    """:func:`point_histories` at every step with the whole kernels: for each row of the grid of distances that a
+    point passes, the wheel's force convolved with the row's kernel (by FFT, 64 rows at a time), read where the
+    point is between the rows. The reference the split kernels are checked against; slower (a full
+    convolution per row, for the few steps a point spends near it)."""
     from .kernel import kernel_settings
     from .track_response import convolved_rows, spectra_of, steady_response
 

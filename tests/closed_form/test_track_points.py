@@ -126,6 +126,7 @@ def test_the_grid_of_distances_is_fine_and_wide_enough(monkeypatch):
 
     def dynamic(q):
         TP.offset_table.cache_clear()
+        TP.split_table.cache_clear()
         total = TP.point_histories(r, x0, (q,))[q]
         xi = x0[:, None] - xw[None, :]
         return total - steady_response(TRACK, r.speed, np.where(xi == 0, 1e-12, xi), q, r.wagon.static_load)
@@ -139,6 +140,7 @@ def test_the_grid_of_distances_is_fine_and_wide_enough(monkeypatch):
     monkeypatch.setattr(TP, "REACH", 10.0)
     assert np.abs(dynamic(q) - base).max() < 1e-4 * peak
     TP.offset_table.cache_clear()
+    TP.split_table.cache_clear()
 
 
 def test_a_point_sees_both_wheels_of_the_two_axle_wagon():

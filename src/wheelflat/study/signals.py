@@ -130,7 +130,7 @@ def case_signals(result: Result, spec: SignalSpec) -> dict[str, NDArray]:
             values = rail_acceleration(result, list(spec.rail_points), spec.rail_cutoff_hz, rate_hz=spec.rate_hz)[1]
         else:
             assert spec.wild_first_crib is not None
-            values = wild_readings(result, spec.wild_first_crib, spec.wild_cribs)[2][:, ::every]
+            values = wild_readings(result, spec.wild_first_crib, spec.wild_cribs, every=every)[2]
         out[SIGNALS[name][0]] = np.ascontiguousarray(values, dtype=np.float32)
     return out
 

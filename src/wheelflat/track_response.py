@@ -141,10 +141,28 @@ STRESSES_UNDER_WHEELS = {"rail_foot_stress_max_Pa": "foot", "rail_head_compressi
 
 
 def spectra_of(x: NDArray, n_weights: int) -> NDArray:
-    """The rfft of each row of ``x`` zero-padded past its convolution with ``n_weights`` weights (a power of 2):
-    what :func:`convolved_rows` takes (numpy's FFT: scipy.signal costs a second to import)."""
-    size = 1 << int(np.ceil(np.log2(x.shape[-1] + n_weights - 1)))
-    return np.fft.rfft(x, size, axis=-1)
+    """The rfft of each row of ``x`` zero-padded past its convolution with ``n_weights`` weights (to
+    :func:`fast_length`): what :func:`convolved_rows` takes (numpy's FFT: scipy.signal costs a second to
+    import)."""
+    return np.fft.rfft(x, fast_length(x.shape[-1] + n_weights - 1), axis=-1)
+
+
+def fast_length(n: int) -> int:
+    """The smallest even number at least ``n`` with no prime factor above 5, a length numpy's FFT is fast at
+    (a power of 2 can be nearly twice as long: 131,072 for 66,550, where 67,500 serves). What
+    scipy.fft.next_fast_len gives, without its 0.2 s import beside a run of milliseconds."""
+    best = 1 << max(1, int(np.ceil(np.log2(max(n, 2)))))
+    five = 1
+    while five < best:
+        three = five
+        while three < best:
+            m = 2 * three
+            while m < n:
+                m *= 2
+            best = min(best, m)
+            three *= 3
+        five *= 5
+    return best
 
 
 def convolved_rows(spectrum: NDArray, weights: NDArray, n: int) -> NDArray:

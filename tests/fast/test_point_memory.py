@@ -92,3 +92,20 @@ def test_kernels_shorter_than_the_near_span_are_kept_whole():
     weights = np.random.default_rng(1).standard_normal((5, 300))
     split = split_kernels(weights, 1e-5)
     assert split.terms == 0 and split.bound == 0.0 and np.array_equal(split.near, weights)
+
+
+def test_fft_lengths_are_the_smallest_even_ones_with_factors_2_3_5():
+    """track_response.fast_length against a search that factors every number from n up (an independent way)."""
+    from wheelflat.track_response import fast_length
+
+    def smooth(m):
+        for p in (2, 3, 5):
+            while m % p == 0:
+                m //= p
+        return m == 1
+
+    for n in [*range(1, 3000), 66550, 131073]:
+        m = n + (n % 2)
+        while not smooth(m):
+            m += 2
+        assert fast_length(n) == m, n

@@ -21,16 +21,25 @@ tail error has an L1 norm (the largest error of a reading per newton of the larg
 :data:`TAIL_TOLERANCE` of the kernels' largest L1 norm (the largest reading a force of at most a newton can
 make). A reading of the split kernels is then within ``bound * max|dQ|`` of the whole kernels', ``bound``
 carried by the split (:attr:`SplitKernels.bound`).
+
+A split is kept in the disk cache beside the track kernels (:func:`wheelflat.kernel.cache_dir`, about 7 MB a
+quantity and speed at the default step; WHEELFLAT_CACHE_DIR=off: not at all) and checked when loaded
+(:func:`load_split`) against the residues, a method it was not made by: a cache may make a reading faster,
+never different.
 """
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from ._jit import njit
+from .params import SolverSettings, Track
 
 #: the lags kept exactly [s]: past them the tails of all distances are a few shapes (module docstring); a
 #: shorter span leaves more of the bending waves in the tails (at 10 ms, up to 60 shapes for the shear)
@@ -129,3 +138,90 @@ def side_readings(
                 s0 += coefficients[m, r] * tails[r, k]
                 s1 += coefficients[m + 1, r] * tails[r, k]
             out[p, k] += (1.0 - f) * s0 + f * s1
+
+
+#: bump when the table or the split changes, so that old disk-cache entries are not used
+CACHE_VERSION = 1
+#: distances at which a loaded split's rebuilt kernels are checked [m] (the shear's at 0 are its limits from
+#: either side, which the residues do not give: read at one grid spacing from it)
+CHECK_DISTANCES = (-2.0, -0.3, 0.0, 0.3, 1.0, 5.0)
+#: a loaded split's check: each checked distance's rebuilt kernel, its static sum and its transfer function at
+#: CHECK_FREQUENCIES against the residues, within this of the quantity's largest static value (the whole kernels
+#: measured 1e-11 to 3e-6 static, 1e-4 at 700 Hz: test_track_points)
+CHECK_TOLERANCE = 1e-3
+CHECK_FREQUENCIES = (50.0, 300.0)  # [Hz]
+_ARRAYS = ("near", "coefficients", "tails", "bound", "grid_behind", "grid_ahead")
+
+
+def cache_key(track: Track, speed: float, settings: SolverSettings, quantity: str, table: dict[str, float]) -> str:
+    """The key of a split in the disk cache: everything that makes it (``table``: the grid's settings)."""
+    import json
+
+    doc = {"version": CACHE_VERSION, "track": track.dynamics_dict() | {"name": "", "source": ""},
+           "speed": float(speed).hex(), "dt": float(settings.dt).hex(), "memory": float(settings.memory).hex(),
+           "quantity": quantity, "table": table, "near_span": NEAR_SPAN, "tolerance": TAIL_TOLERANCE}  # fmt: skip
+    return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:32]
+
+
+def _digest(key: str, arrays: dict[str, NDArray]) -> str:
+    h = hashlib.sha256(key.encode())
+    for name in _ARRAYS:
+        value = np.ascontiguousarray(arrays[name])
+        h.update(f"{name}:{value.dtype.str}:{value.shape}:".encode())
+        h.update(value.tobytes())
+    return h.hexdigest()
+
+
+def write_split(path: Path, key: str, split: SplitKernels, behind: NDArray, ahead: NDArray) -> bool:
+    """Write ``split`` (of the kernels at the distances ``behind`` and ``ahead`` [m]) to ``path`` with its key
+    and digest."""
+    arrays: dict[str, Any] = {"near": split.near, "coefficients": split.coefficients, "tails": split.tails,
+              "bound": np.float64(split.bound), "grid_behind": behind, "grid_ahead": ahead}  # fmt: skip
+    np.savez(path, key=np.array(key), digest=np.array(_digest(key, arrays)), **arrays)
+    return True
+
+
+def load_split(
+    path: Path, key: str, track: Track, speed: float, dt: float, quantity: str, behind: NDArray, ahead: NDArray
+) -> SplitKernels:
+    """The split stored at ``path``, checked: its key and digest, its shapes (the grid ``behind``, ``ahead``
+    [m]), and at :data:`CHECK_DISTANCES` its rebuilt kernels against the residues of the same quantity
+    (:func:`wheelflat.track.moving_frame_response`) at 0 Hz and CHECK_FREQUENCIES. Any failure is a
+    ValueError, and the caller makes the split afresh."""
+    from .track import moving_frame_response
+
+    with np.load(path, allow_pickle=False) as f:
+        stored: dict[str, Any] = {name: f[name] for name in (*_ARRAYS, "key", "digest")}
+    if str(stored["key"]) != key:
+        raise ValueError("it was stored under another key")
+    if str(stored["digest"]) != _digest(key, stored):
+        raise ValueError("its content is not what was written (digest)")
+    if not (np.array_equal(stored["grid_behind"], behind) and np.array_equal(stored["grid_ahead"], ahead)):
+        raise ValueError("its grid of distances is not the table's")
+    if any(stored[n].dtype != np.float64 for n in _ARRAYS):
+        raise ValueError("its arrays are not float64")
+    near, coefficients, tails = (np.ascontiguousarray(stored[n]) for n in _ARRAYS[:3])
+    rows = behind.size + ahead.size
+    if near.shape[0] != rows or coefficients.shape != (rows, tails.shape[0]) or tails.shape[1] < near.shape[1]:
+        raise ValueError("its arrays do not have the shapes of a split of the table")
+    if not all(np.isfinite(a).all() for a in (near, coefficients, tails)):
+        raise ValueError("non-finite values")
+    t = np.arange(tails.shape[1]) * dt
+    scale = float(np.abs(moving_frame_response(track, speed, 0.0, 1e-3 if quantity == "shear" else 0.0, quantity)))
+    step = float(ahead[1] - ahead[0])
+    for d in CHECK_DISTANCES:
+        if d == 0.0 and quantity == "shear":
+            d = step  # the shear's rows at 0 are its limits from either side
+        grid, first = (behind, 0) if d < 0 else (ahead, behind.size)
+        row = first + int(np.argmin(np.abs(grid - d)))
+        at = float(grid[row - first])
+        kernel = coefficients[row] @ tails
+        kernel[: near.shape[1]] += near[row]
+        for f in (0.0, *CHECK_FREQUENCIES):
+            om = 2 * np.pi * f
+            got = np.sum(kernel * np.exp(-1j * om * t))
+            want = complex(moving_frame_response(track, speed, om, at, quantity).ravel()[0])
+            if not abs(got - want) < CHECK_TOLERANCE * scale:
+                error = abs(got - want) / scale
+                raise ValueError(f"its kernel at {at:g} m is {error:.2g} off the residues at {f:g} Hz")
+    return SplitKernels(near, coefficients, tails, float(stored["bound"]))

@@ -174,15 +174,35 @@ def check_points(at: ArrayLike, scenario: Scenario, settings: SolverSettings, na
     return x0
 
 
+def grid() -> tuple[NDArray, NDArray]:
+    """The distances of :func:`offset_table`'s rows [m]: behind the load, from -REACH to 0, and ahead, from 0 to
+    REACH, SPACING apart."""
+    reach = int(round(REACH / SPACING))
+    return np.arange(-reach, 1) * SPACING, np.arange(0, reach + 1) * SPACING
+
+
 @functools.lru_cache(maxsize=8)  # 7 MB each at the default dt: the near weights of both sides
 def split_table(track: Track, speed: float, settings: SolverSettings, quantity: str) -> SplitKernels:
     """:func:`offset_table`'s kernels, behind then ahead (rows ``0 .. REACH / SPACING`` behind, the rest ahead),
-    split into near weights and tail shapes shared by both sides (:mod:`wheelflat.point_memory`)."""
-    from .point_memory import split_kernels
+    split into near weights and tail shapes shared by both sides (:mod:`wheelflat.point_memory`): made once per
+    process and kept in the disk cache, checked when loaded (:func:`wheelflat.point_memory.load_split`)."""
+    from .kernel import cache_dir, cached_file
+    from .point_memory import cache_key, load_split, split_kernels, write_split
 
-    _, _, behind, ahead = offset_table(track, speed, settings, quantity)
-    with _one_blas_thread():
-        return split_kernels(np.vstack([behind, ahead]), settings.dt)
+    behind, ahead = grid()
+    table = {"reach": REACH, "spacing": SPACING, "period": PERIOD, "k_max": K_MAX}
+    key = cache_key(track, speed, settings, quantity, table)
+
+    def make() -> SplitKernels:
+        _, _, w_behind, w_ahead = offset_table(track, speed, settings, quantity)
+        with _one_blas_thread():
+            return split_kernels(np.vstack([w_behind, w_ahead]), settings.dt)
+
+    return cached_file(
+        cache_dir() / f"points-{quantity}-{key}.npz", make,
+        lambda path: load_split(path, key, track, speed, settings.dt, quantity, behind, ahead),
+        lambda tmp, split: write_split(tmp, key, split, behind, ahead), f"{quantity} point kernels", stacklevel=3,
+    )  # fmt: skip
 
 
 def _one_blas_thread() -> Any:
@@ -216,21 +236,21 @@ def point_histories(
     xw = wheel_tracks(result)[:, steps]
     settings = kernel_settings(result.settings)
     spectra = spectra_of(dQ, int(round(settings.memory / settings.dt)) + 1)  # each wheel's force, once
+    behind, ahead = grid()
     out = {}
     for q in quantities:
         total = np.zeros((x0.size, steps.size))
-        table = offset_table(result.track, result.speed, settings, q)
         split = split_table(result.track, result.speed, settings, q)
-        assert split.near.shape[0] == table[0].size + table[1].size, "split_table's cache is not the table's"
+        assert split.near.shape[0] == behind.size + ahead.size, "split_table's cache is not the grid's"
         for b in range(xw.shape[0]):
             xi = _distances(x0[:, None] - xw[b][None, :], q)  # [point, reading]
             total += steady_response(result.track, result.speed, xi, q, result.wagon.static_load)
             force = np.ascontiguousarray(dQ[b, ::-1])
             # each tail shape convolved with the wheel's force, once for all points
             tails = np.ascontiguousarray(convolved_rows(spectra[b], split.tails, dQ.shape[1])[:, steps])
-            for grid, _, side in _sides(xi, table):
-                first_row = 0 if grid[0] < 0 else table[0].size  # split's rows: behind, then ahead
-                side_readings(force, split.near, split.coefficients, tails, first_row, grid.size, float(grid[0]),
+            for g, side in _sides(xi, behind, ahead):
+                first_row = 0 if g[0] < 0 else behind.size  # split's rows: behind, then ahead
+                side_readings(force, split.near, split.coefficients, tails, first_row, g.size, float(g[0]),
                               SPACING, xi, side, steps, total)  # fmt: skip
         out[q] = total
     return out
@@ -260,9 +280,10 @@ def reference_histories(
         for b in range(xw.shape[0]):
             xi = _distances(x0[:, None] - xw[b][None, :], q)  # [point, step]
             total += steady_response(result.track, result.speed, xi, q, result.wagon.static_load)
-            for grid, weights, side in _sides(xi, table):
-                pos = (xi - grid[0]) / SPACING
-                m = np.clip(np.floor(pos).astype(int), 0, grid.size - 2)
+            for g, side in _sides(xi, table[0], table[1]):
+                weights = table[2] if g[0] < 0 else table[3]
+                pos = (xi - g[0]) / SPACING
+                m = np.clip(np.floor(pos).astype(int), 0, g.size - 2)
                 needed = np.unique(np.concatenate([m[side], m[side] + 1]))
                 field = convolved_rows(spectra[b], weights[needed], dQ.shape[1])  # the rows a point passes
                 p, i = np.nonzero(side)
@@ -279,14 +300,13 @@ def _distances(xi: NDArray, quantity: str) -> NDArray:
     return np.where(xi == 0.0, 1e-12, xi) if quantity == "shear" else xi
 
 
-def _sides(xi: NDArray, table: tuple[NDArray, NDArray, NDArray, NDArray]) -> Iterator[tuple[NDArray, NDArray, NDArray]]:
-    """For each side of the wheel in :func:`offset_table`'s ``table`` that some of the distances ``xi`` fall
-    on, within its reach: its grid, its weights and which distances are there (behind: xi < 0)."""
-    behind, ahead, w_behind, w_ahead = table
-    for grid, weights in ((behind, w_behind), (ahead, w_ahead)):
-        side = (xi >= grid[0]) & (xi <= grid[-1]) & ((xi < 0) if grid[0] < 0 else (xi >= 0))
+def _sides(xi: NDArray, behind: NDArray, ahead: NDArray) -> Iterator[tuple[NDArray, NDArray]]:
+    """For each side of the wheel, the grid ``behind`` or ``ahead`` of it (:func:`grid`) that some of the
+    distances ``xi`` fall on within its reach: the grid, and which distances are there (behind: xi < 0)."""
+    for g in (behind, ahead):
+        side = (xi >= g[0]) & (xi <= g[-1]) & ((xi < 0) if g[0] < 0 else (xi >= 0))
         if side.any():
-            yield grid, weights, side
+            yield g, side
 
 
 def point_metrics(result: Result, at: ArrayLike, histories: dict[str, NDArray] | None = None) -> list[dict[str, Any]]:
@@ -351,9 +371,10 @@ def snapshot(
             xi = _distances(x0 - xw[b], q)
             total += steady_response(result.track, result.speed, xi, q, result.wagon.static_load)
             past = dQ[b, step::-1][: table[3].shape[1]]  # dQ[step - j]
-            for grid, weights, side in _sides(xi, table):
+            for g, side in _sides(xi, table[0], table[1]):
+                weights = table[2] if g[0] < 0 else table[3]
                 rows = weights[:, : past.size] @ past  # every distance's dynamic response at this step
-                total[side] += np.interp(xi[side], grid, rows)
+                total[side] += np.interp(xi[side], g, rows)
         out[q] = total
     return out
 

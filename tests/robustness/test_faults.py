@@ -539,3 +539,39 @@ def test_a_moment_kernel_is_cached_on_disk_and_checked_when_loaded(tmp_path, mon
     with pytest.warns(UserWarning, match="transfer function at 0 Hz is 0.01 off"):
         assert np.array_equal(kernel_weights(track, 30.0, s, 0.0, "moment"), first)
     kernel_weights.cache_clear()
+
+
+def test_a_points_split_kernels_are_cached_on_disk_and_checked_when_loaded(tmp_path, monkeypatch):
+    """A fixed point's split kernels (track_points.split_table) are kept beside the track kernels: a good entry
+    comes back bit for bit; a damaged one, or one rewritten whole with other near weights (digest and all), is
+    made again with a warning, since its rebuilt kernels are checked against the residues when loaded."""
+    import warnings
+
+    from wheelflat import point_memory
+    from wheelflat.kernel import cache_dir, kernel_settings
+    from wheelflat.track_points import grid, split_table
+
+    monkeypatch.setenv("WHEELFLAT_CACHE_DIR", str(tmp_path))
+    track, s, V = presets.track("ballasted-concrete"), kernel_settings(SolverSettings()), 30.0
+    split_table.cache_clear()
+    first = split_table(track, V, s, "moment")
+    (entry,) = cache_dir().glob("points-moment-*.npz")
+
+    def same(a, b):
+        return all(np.array_equal(getattr(a, n), getattr(b, n)) for n in ("near", "coefficients", "tails", "bound"))
+
+    split_table.cache_clear()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert same(split_table(track, V, s, "moment"), first)
+    data = dict(np.load(entry))
+    entry.write_bytes(entry.read_bytes()[:300])  # damaged
+    split_table.cache_clear()
+    with pytest.warns(UserWarning, match="moment point kernels cache entry .* is not valid"):
+        assert same(split_table(track, V, s, "moment"), first)
+    other = point_memory.SplitKernels(data["near"] * 1.01, data["coefficients"], data["tails"], float(data["bound"]))
+    point_memory.write_split(entry, str(data["key"]), other, *grid())  # rewritten whole, a consistent digest
+    split_table.cache_clear()
+    with pytest.warns(UserWarning, match=r"its kernel at -2 m is 0.0\d+ off the residues at 0 Hz"):
+        assert same(split_table(track, V, s, "moment"), first)
+    split_table.cache_clear()

@@ -22,9 +22,9 @@ steps (a signal's rate) cost that much less. :func:`reference_histories` convolv
 check of the split.
 
 Cost: the kernels of one (track, speed, dt, memory) take about 1.7 s a quantity to make and split, kept in
-memory, not on disk; a run's points then cost about 6 ms each quantity and point at every step of a
-two-revolution run at 120 km/h, and 15 ms each quantity for the tail shapes' convolutions
-(``python benchmarks/bench_points.py``).
+memory and in the disk cache (:func:`split_table`); a run's points then cost about 6 ms each quantity and point
+at every step of a two-revolution run at 120 km/h, and about 8 ms each quantity for all points together (the
+tail shapes' convolutions and the static loads' shape) (``python benchmarks/bench_points.py``).
 """
 
 from __future__ import annotations

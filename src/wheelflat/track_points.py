@@ -181,14 +181,30 @@ def grid() -> tuple[NDArray, NDArray]:
     return np.arange(-reach, 1) * SPACING, np.arange(0, reach + 1) * SPACING
 
 
+#: splits made elsewhere (:func:`give_splits`), by (track, speed, kernel settings, quantity)
+_given: dict[tuple[Track, float, SolverSettings, str], SplitKernels] = {}
+
+
+def give_splits(splits: dict[tuple[Track, float, SolverSettings, str], SplitKernels]) -> None:
+    """Make ``splits`` what :func:`split_table` returns for their (track, speed, kernel settings, quantity), in
+    place of any given before: a study's task makes each speed's once for all its workers."""
+    _given.clear()
+    _given.update(splits)
+    split_table.cache_clear()  # what it kept before is not returned in place of what is given now
+
+
 @functools.lru_cache(maxsize=8)  # 7 MB each at the default dt: the near weights of both sides
 def split_table(track: Track, speed: float, settings: SolverSettings, quantity: str) -> SplitKernels:
     """:func:`offset_table`'s kernels, behind then ahead (rows ``0 .. REACH / SPACING`` behind, the rest ahead),
     split into near weights and tail shapes shared by both sides (:mod:`wheelflat.point_memory`): made once per
-    process and kept in the disk cache, checked when loaded (:func:`wheelflat.point_memory.load_split`)."""
+    process and kept in the disk cache, checked when loaded (:func:`wheelflat.point_memory.load_split`), unless
+    given (:func:`give_splits`)."""
     from .kernel import cache_dir, cached_file
     from .point_memory import cache_key, load_split, split_kernels, write_split
 
+    given = _given.get((track, speed, settings, quantity))
+    if given is not None:
+        return given
     behind, ahead = grid()
     table = {"reach": REACH, "spacing": SPACING, "period": PERIOD, "k_max": K_MAX}
     key = cache_key(track, speed, settings, quantity, table)

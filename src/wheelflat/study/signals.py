@@ -55,6 +55,10 @@ SIGNALS = {
 }
 
 
+#: the track quantity that fixed points read for each signal that has them (track_points.split_table's)
+POINT_SIGNALS = {"wild": "shear", "rail_acceleration": "acceleration"}
+
+
 @dataclass(frozen=True)
 class SignalSpec:
     """What a signal study keeps of each case.
@@ -94,6 +98,11 @@ class SignalSpec:
                 "--signals rail_acceleration needs the accelerometers' places, --signal-at X[,X...] [m], and "
                 "--signal-at needs rail_acceleration in --signals"
             )
+
+    @property
+    def point_quantities(self) -> tuple[str, ...]:
+        """The track quantities its signals read at fixed points (:data:`POINT_SIGNALS`)."""
+        return tuple(POINT_SIGNALS[n] for n in self.names if n in POINT_SIGNALS)
 
     def to_dict(self) -> dict[str, Any]:
         points = None if self.rail_points is None else list(self.rail_points)

@@ -33,13 +33,31 @@ def kernel_task(track: Track, speed: float, settings: SolverSettings) -> TrackKe
     return track_kernel(track, speed, settings)
 
 
+def points_task(track: Track, speed: float, settings: SolverSettings, quantities: tuple[str, ...]) -> dict[str, Any]:
+    """Dask task: a fixed point's split kernels of each of ``quantities`` for one (track, speed)
+    (:func:`wheelflat.track_points.split_table`), made once for every worker whose batches read points."""
+    from ..kernel import kernel_settings
+    from ..track_points import split_table
+
+    return {q: split_table(track, speed, kernel_settings(settings), q) for q in quantities}
+
+
 def batch_task(items: list[tuple[str, Scenario]], settings: SolverSettings, kernel: TrackKernel,
-               signals: SignalSpec | None = None, rail: bool = False) -> list[tuple[Any, ...]]:  # fmt: skip
+               signals: SignalSpec | None = None, rail: bool = False,
+               points: dict[str, Any] | None = None) -> list[tuple[Any, ...]]:  # fmt: skip
     """Dask task: run a batch of cases sharing one kernel; returns (case key, metrics) pairs, and with
     ``signals`` (case key, metrics, signals) triples (:mod:`wheelflat.study.signals`). The metrics made of the
-    series (the rail's moment, seat load and stresses under the wheels) are made with ``rail``, else None."""
+    series (the rail's moment, seat load and stresses under the wheels) are made with ``rail``, else None.
+    ``points``: the split kernels of :func:`points_task` for the batch's (track, speed), where its signals read
+    fixed points."""
     import warnings
 
+    if points and items:
+        from ..kernel import kernel_settings
+        from ..track_points import give_splits
+
+        case = items[0][1]
+        give_splits({(case.track, case.speed, kernel_settings(settings), q): v for q, v in points.items()})
     out: list[tuple[Any, ...]] = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the mu_s < mu_c note is given once, by the client
@@ -121,10 +139,15 @@ def compute(
         needed = list(dict.fromkeys(g for g, _ in plan))
         tracks, speeds = [g[0] for g in needed], [g[1] for g in needed]
         kernels = dict(zip(needed, client.map(kernel_task, tracks, speeds, [s] * len(needed), pure=False), strict=True))
+        quantities = () if stage is None else stage.spec.point_quantities
+        points = dict.fromkeys(needed, None)
+        if quantities:  # each speed's point kernels made once, not by each worker its batches reach
+            split = client.map(points_task, tracks, speeds, [s] * len(needed), [quantities] * len(needed), pure=False)
+            points = dict(zip(needed, split, strict=True))
         futures = client.map(
             batch_task, [[(keys[j], params[j]) for j in batch] for _, batch in plan], [s] * len(plan),
             [kernels[g] for g, _ in plan], [None if stage is None else stage.spec] * len(plan), [rail] * len(plan),
-            pure=False,
+            [points[g] for g, _ in plan], pure=False,
         )  # fmt: skip
         with progress_bar(quiet) as bar:
             task = bar.add_task("sweep", total=total, completed=reused)

@@ -107,22 +107,33 @@ def offset_table(
     block = 100
     with threadpool_limits(limits=1, user_api="blas"):
         wk, phi, y0 = _propagator(track, speed, dt, k, w * factor, integrand)
-        powers = np.empty((k.size, block, 6, 6), dtype=complex)
-        powers[:, 0] = np.eye(6)
-        for j in range(1, block):
-            powers[:, j] = phi @ powers[:, j - 1]
-        ramp = wk[:, None, None] * powers[:, :, 5, :]  # each wavenumber's R row of phi^j, weighted
-        jump = phi @ powers[:, block - 1]
+        ramp = np.empty((k.size, block, 6), dtype=complex)  # each wavenumber's R row of phi^j, weighted
+        row = np.zeros((k.size, 1, 6), dtype=complex)
+        row[:, 0, 5] = 1.0
+        for j in range(block):
+            ramp[:, j] = wk[:, None] * row[:, 0]
+            row = row @ phi
+        jump = np.linalg.matrix_power(phi, block)
         n_blocks = -(-(n + 2) // block)
         R = np.empty((n_blocks * block, d.size))
         y = y0  # (k, 6, 1)
-        buf = np.zeros((block, size), dtype=complex)  # a lag per row: the FFTs run along contiguous rows
+        # the real part of sum_k c_k e^(i k d) at the grid's distances is an inverse real FFT of the c_k, those
+        # past half the FFT's length folded onto their mirror image as conjugates (e^(i k d) = e^(-i (N - k) d)
+        # at the grid's points), the first and the middle one doubled (the inverse real FFT counts them once)
+        half = size // 2
+        folded = np.arange(half + 1, k.size)
+        buf = np.zeros((block, half + 1), dtype=complex)  # a lag per row: the FFTs run along contiguous rows
         lags = np.arange(block) * dt
         for b in range(n_blocks):
-            buf[:, : k.size] = (ramp @ y)[:, :, 0].T
+            c = (ramp @ y)[:, :, 0].T
             if direct:  # the impulse's direct part, a ramp in R, with each wavenumber (track._kernel_rows)
-                buf[:, : k.size] += (b * block * dt + lags)[:, None] * (direct * wk)[None, :]
-            R[b * block : (b + 1) * block] = (np.fft.ifft(buf, axis=1)[:, rows] * size).real / np.pi
+                c = c + (b * block * dt + lags)[:, None] * (direct * wk)[None, :]
+            buf[:] = 0.0
+            buf[:, : min(k.size, half + 1)] = c[:, : half + 1]
+            buf[:, size - folded] += c[:, folded].conj()
+            buf[:, 0] *= 2.0
+            buf[:, half] *= 2.0
+            R[b * block : (b + 1) * block] = np.fft.irfft(buf, size, axis=1)[:, rows] * (size / (2 * np.pi))
             y = jump @ y
         R = R.T
     Rm = np.concatenate([np.zeros((d.size, 1)), R[:, : n + 2]], axis=1)  # R at -dt, 0, dt, ...

@@ -88,10 +88,14 @@ def split_kernels(weights: NDArray, dt: float, tolerance: float = TAIL_TOLERANCE
     # the tail's leading right singular vectors, from the eigenvectors of its Gram matrix over the distances (a
     # fraction of the SVD's cost): inaccurate in the smallest singular values, which are not taken, and the
     # bound is the error of the shapes taken, measured
-    _, U = np.linalg.eigh(tail @ tail.T)
-    error = tail.copy()
+    lam, U = np.linalg.eigh(tail @ tail.T)
+    # fewer shapes than this cannot pass: a row's L1 error is at least its L2 error, and the largest row's L2
+    # error at least their mean square, the discarded eigenvalues' sum over the rows
+    left = np.sqrt(np.maximum(np.cumsum(lam), 0.0) / tail.shape[0])[::-1]  # left[r]: with r shapes taken
+    first = int(np.argmax(left <= tolerance * largest)) if np.any(left <= tolerance * largest) else tail.shape[0]
+    shapes = np.linalg.qr((U[:, ::-1][:, :first].T @ tail).T)[0].T if first else np.zeros((0, tail.shape[1]))
+    error = tail - (tail @ shapes.T) @ shapes
     bound = float(np.abs(error).sum(axis=1).max())
-    shapes = np.zeros((0, tail.shape[1]))
     while shapes.shape[0] < tail.shape[0] and bound > tolerance * largest:
         v = U[:, -1 - shapes.shape[0]] @ tail
         v -= shapes.T @ (shapes @ v)  # orthonormal to the shapes taken, to round-off

@@ -74,6 +74,18 @@ class SplitKernels:
         """R, the number of tail shapes."""
         return int(self.tails.shape[0])
 
+    def tail_spectra(self, size: int) -> NDArray:
+        """The rfft of the tail shapes zero-padded to ``size``, kept for the next runs of that FFT length (the
+        cases of a study at one speed): what :func:`wheelflat.track_response.convolved_spectra` takes."""
+        kept = self.__dict__.setdefault("_spectra", {})  # not a field: not compared, not stored
+        if size not in kept:
+            kept.clear()  # one length at a time: 6.5 MB at the default dt and 40 km/h
+            kept[size] = np.fft.rfft(self.tails, size, axis=1)
+        return np.asarray(kept[size])
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {k: v for k, v in self.__dict__.items() if k != "_spectra"}  # sent to a worker without them
+
 
 def split_kernels(weights: NDArray, dt: float, tolerance: float = TAIL_TOLERANCE) -> SplitKernels:
     """Split the kernels ``weights[row, j]`` (one row per distance, the lags of the memory at the step ``dt``
@@ -117,31 +129,71 @@ def side_readings(
     distances from ``start``, ``spacing`` apart [m] (``first_row``: the first's row in ``near`` and
     ``coefficients``), each weighted as it is near: ``sum_{j<J} ((1 - f) near[m, j] + f near[m + 1, j]) dQ[i - j]``
     (no force before step 0) plus the tail shapes' convolutions ``tails[r, k]`` (at the steps) with the two
-    rows' coefficients alike. ``reversed_force`` is ``dQ[::-1]``, so that the sums run along contiguous memory."""
+    rows' coefficients alike. ``reversed_force`` is ``dQ[::-1]``, so that the sums run along contiguous memory.
+
+    Two readings of a point between the same rows, one after the other, are summed together: each weight is
+    read once for both (the sums are limited by the memory's reads, not the multiplications)."""
     n = reversed_force.size
     n_near = near.shape[1]
+    readings = distances.shape[1]
     for p in range(distances.shape[0]):
-        for k in range(distances.shape[1]):
+        k = 0
+        while k < readings:
             if not inside[p, k]:
+                k += 1
                 continue
-            pos = (distances[p, k] - start) / spacing
-            m = min(max(int(np.floor(pos)), 0), rows - 2)
-            f = pos - m
-            m += first_row
+            m, f = _between(distances[p, k], start, spacing, rows)
             i = steps[k]
+            pair = False
+            if k + 1 < readings and inside[p, k + 1] and i + 1 >= n_near:
+                m2, f2 = _between(distances[p, k + 1], start, spacing, rows)
+                pair = m2 == m
+            a = near[first_row + m]
+            b = near[first_row + m + 1]
+            ca = coefficients[first_row + m]
+            cb = coefficients[first_row + m + 1]
+            if pair:
+                x = reversed_force[n - 1 - i : n - 1 - i + n_near]
+                y = reversed_force[n - 1 - steps[k + 1] : n - 1 - steps[k + 1] + n_near]
+                s0 = 0.0
+                s1 = 0.0
+                t0 = 0.0
+                t1 = 0.0
+                for j in range(n_near):
+                    s0 += a[j] * x[j]
+                    s1 += b[j] * x[j]
+                    t0 += a[j] * y[j]
+                    t1 += b[j] * y[j]
+                for r in range(tails.shape[0]):
+                    s0 += ca[r] * tails[r, k]
+                    s1 += cb[r] * tails[r, k]
+                    t0 += ca[r] * tails[r, k + 1]
+                    t1 += cb[r] * tails[r, k + 1]
+                out[p, k] += (1.0 - f) * s0 + f * s1
+                out[p, k + 1] += (1.0 - f2) * t0 + f2 * t1
+                k += 2
+                continue
             length = min(n_near, i + 1)
             x = reversed_force[n - 1 - i : n - 1 - i + length]
-            a = near[m, :length]
-            b = near[m + 1, :length]
             s0 = 0.0
             s1 = 0.0
             for j in range(length):
                 s0 += a[j] * x[j]
                 s1 += b[j] * x[j]
             for r in range(tails.shape[0]):
-                s0 += coefficients[m, r] * tails[r, k]
-                s1 += coefficients[m + 1, r] * tails[r, k]
+                s0 += ca[r] * tails[r, k]
+                s1 += cb[r] * tails[r, k]
             out[p, k] += (1.0 - f) * s0 + f * s1
+            k += 1
+
+
+@njit(cache=True, inline="always")
+def _between(distance: float, start: float, spacing: float, rows: int) -> tuple[int, float]:
+    """The grid's row below ``distance`` (of ``rows`` rows from ``start``, ``spacing`` apart [m]) and how far
+    towards the next one it is [-]."""
+    pos = (distance - start) / spacing
+    m = min(max(int(np.floor(pos)), 0), rows - 2)
+    return m, pos - m
 
 
 #: bump when the table or the split changes, so that old disk-cache entries are not used

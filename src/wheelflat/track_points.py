@@ -251,7 +251,7 @@ def point_histories(
     near span's lags, so readings at every ``every``-th step cost that much less."""
     from .kernel import kernel_settings
     from .point_memory import side_readings
-    from .track_response import convolved_rows, spectra_of, steady_response
+    from .track_response import convolved_spectra, spectra_of, steady_response
 
     if not result.series:
         raise ParameterError("a point's readings need the run's contact forces: run it without metrics_only")
@@ -274,7 +274,8 @@ def point_histories(
             total += steady_response(result.track, result.speed, xi, q, result.wagon.static_load)
             force = np.ascontiguousarray(dQ[b, ::-1])
             # each tail shape convolved with the wheel's force, once for all points
-            tails = np.ascontiguousarray(convolved_rows(spectra[b], split.tails, dQ.shape[1])[:, steps])
+            size = 2 * (spectra.shape[1] - 1)
+            tails = np.ascontiguousarray(convolved_spectra(spectra[b], split.tail_spectra(size), dQ.shape[1])[:, steps])
             for g, side in _sides(xi, behind, ahead):
                 first_row = 0 if g[0] < 0 else behind.size  # split's rows: behind, then ahead
                 side_readings(force, split.near, split.coefficients, tails, first_row, g.size, float(g[0]),

@@ -165,6 +165,11 @@ def fast_length(n: int) -> int:
     return best
 
 
+def convolved_spectra(spectrum: NDArray, weight_spectra: NDArray, n: int) -> NDArray:
+    """:func:`convolved_rows` from the weights' own rfft at the same length, ``weight_spectra[r]``."""
+    return np.asarray(np.fft.irfft(weight_spectra * spectrum[None, :], 2 * (spectrum.size - 1), axis=1)[:, :n])
+
+
 def convolved_rows(spectrum: NDArray, weights: NDArray, n: int) -> NDArray:
     """``sum_j weights[r, j] x[i - j]`` for each row r and step i < n, from x's :func:`spectra_of`, in blocks
     of 64 rows."""

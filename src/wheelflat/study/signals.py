@@ -196,6 +196,23 @@ class SignalStage:
             return None
         return arrays
 
+    def shapes(self, case_key: str) -> dict[str, tuple[int, ...]]:
+        """The shapes of one case's staged signals, read from the file's array headers (not its data, nor
+        checked: :meth:`get` checks them when it reads them)."""
+        import zipfile
+
+        from numpy.lib import format as npy
+
+        out = {}
+        with zipfile.ZipFile(self.path(case_key)) as z:
+            for name in z.namelist():
+                if name.endswith(".npy") and name != "_digest.npy":
+                    with z.open(name) as f:
+                        major, _ = npy.read_magic(f)
+                        header = npy.read_array_header_1_0 if major == 1 else npy.read_array_header_2_0
+                        out[name[:-4]] = tuple(header(f)[0])
+        return out
+
     def has(self, case_key: str) -> bool:
         return self.get(case_key) is not None
 
@@ -214,13 +231,11 @@ def write_signals(
     every_dt = 1.0 / spec.rate_hz
     lengths = np.zeros(len(keys), dtype=np.int64)
     channels: dict[str, int] = {}
-    for i, k in enumerate(keys):  # the sizes first: one pass that reads each file once more at the end
-        arrays = stage.get(k)
-        if arrays is None:  # pragma: no cover - every case was staged before
-            raise RuntimeError(f"case {k} has no staged signals")
-        lengths[i] = next(iter(arrays.values())).shape[1]
-        for v, a in arrays.items():
-            channels[v] = max(channels.get(v, 0), a.shape[0])
+    for i, k in enumerate(keys):  # the sizes first, from the files' headers: their data are read once, below
+        staged = stage.shapes(k)
+        lengths[i] = next(iter(staged.values()))[1]
+        for v, (n_channels, _) in staged.items():
+            channels[v] = max(channels.get(v, 0), n_channels)
     n_time = int(lengths.max())
     store = out.with_suffix(".signals.zarr")
     coords: dict[str, Any] = {d: study[d] for d in dims}
@@ -239,7 +254,8 @@ def write_signals(
     data["samples"] = (dims, lengths.reshape(shape).astype(np.int32), {"long_name": "the case's samples", "units": "1"})
     for i, k in enumerate(keys):
         arrays = stage.get(k)
-        assert arrays is not None
+        if arrays is None:  # pragma: no cover - every case was staged, and checked, before
+            raise RuntimeError(f"case {k}'s staged signals are not what was written")
         idx = np.unravel_index(i, shape)
         for v, a in arrays.items():
             data[v][1][(*idx, slice(0, a.shape[0]), slice(0, a.shape[1]))] = a

@@ -6,8 +6,8 @@ A point at the distance ``xi_i`` ahead of a wheel at step i reads ``sum_j K(xi_i
 convolution serves the whole history, and a sum over the memory's lags (10,001 at the default step) for each
 reading costs what the run does in a hundred steps. Past :data:`NEAR_SPAN` the kernels of all distances are
 nearly the same few shapes: the track beneath the whole stretch rings at its sleeper-on-ballast modes, the
-bending waves' short-lived detail having passed (the tails' singular values fall below 1e-5 of the first
-after 7-9 of them, the rail's moment, shear, displacement and pad force alike at 120 km/h). So
+bending waves' short-lived detail having passed (7 to 12 shapes meet :data:`TAIL_TOLERANCE` for every quantity
+of :data:`wheelflat.track.RESPONSES` at 40-120 km/h, of the 602 distances' rows). So
 
     K(xi, j) = near(xi, j)                                   for j < J (J steps span NEAR_SPAN)
     K(xi, j) ~ sum_r c_r(xi) v_r(j - J)                      for j >= J (the tail's SVD, truncated)
@@ -22,7 +22,7 @@ tail error has an L1 norm (the largest error of a reading per newton of the larg
 make). A reading of the split kernels is then within ``bound * max|dQ|`` of the whole kernels', ``bound``
 carried by the split (:attr:`SplitKernels.bound`).
 
-A split is kept in the disk cache beside the track kernels (:func:`wheelflat.kernel.cache_dir`, about 7 MB a
+A split is kept in the disk cache beside the track kernels (:func:`wheelflat.kernel.cache_dir`, about 8 MB a
 quantity and speed at the default step; WHEELFLAT_CACHE_DIR=off: not at all) and checked when loaded
 (:func:`load_split`) against the residues, a method it was not made by: a cache may make a reading faster,
 never different.

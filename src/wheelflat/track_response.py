@@ -149,8 +149,9 @@ def spectra_of(x: NDArray, n_weights: int) -> NDArray:
 
 def fast_length(n: int) -> int:
     """The smallest even number at least ``n`` with no prime factor above 5, a length numpy's FFT is fast at
-    (a power of 2 can be nearly twice as long: 131,072 for 66,550, where 67,500 serves). What
-    scipy.fft.next_fast_len gives, without its 0.2 s import beside a run of milliseconds."""
+    (a power of 2 can be nearly twice as long: 131,072 for 66,550, where 67,500 serves): scipy.fft.next_fast_len's
+    kind of length, made even for the inverse real FFT, without scipy.fft's 0.2 s import beside a run of
+    milliseconds."""
     best = 1 << max(1, int(np.ceil(np.log2(max(n, 2)))))
     five = 1
     while five < best:

@@ -210,7 +210,7 @@ def split_table(track: Track, speed: float, settings: SolverSettings, quantity: 
     split into near weights and tail shapes shared by both sides (:mod:`wheelflat.point_memory`): made once per
     process and kept in the disk cache, checked when loaded (:func:`wheelflat.point_memory.load_split`), unless
     given (:func:`give_splits`)."""
-    from .kernel import cache_dir, cached_file
+    from .kernel import blas_libraries, cache_dir, cached_file
     from .point_memory import cache_key, load_split, split_kernels, write_split
 
     given = _given.get((track, speed, settings, quantity))
@@ -222,7 +222,7 @@ def split_table(track: Track, speed: float, settings: SolverSettings, quantity: 
 
     def make() -> SplitKernels:
         _, _, w_behind, w_ahead = offset_table(track, speed, settings, quantity)
-        with _one_blas_thread():
+        with blas_libraries().limit(limits=1):
             return split_kernels(np.vstack([w_behind, w_ahead]), settings.dt)
 
     return cached_file(
@@ -230,12 +230,6 @@ def split_table(track: Track, speed: float, settings: SolverSettings, quantity: 
         lambda path: load_split(path, key, track, speed, settings.dt, quantity, behind, ahead),
         lambda tmp, split: write_split(tmp, key, split, behind, ahead), f"{quantity} point kernels", stacklevel=3,
     )  # fmt: skip
-
-
-def _one_blas_thread() -> Any:
-    from threadpoolctl import threadpool_limits
-
-    return threadpool_limits(limits=1, user_api="blas")
 
 
 def point_histories(
@@ -249,20 +243,16 @@ def point_histories(
     through the kernels of :func:`split_table` (within :attr:`wheelflat.point_memory.SplitKernels.bound` times
     the largest force of :func:`reference_histories`, which convolves the whole kernels): a reading costs the
     near span's lags, so readings at every ``every``-th step cost that much less."""
-    from .kernel import kernel_settings
     from .point_memory import side_readings
-    from .track_response import convolved_spectra, spectra_of, steady_response
+    from .track_response import convolved_spectra, steady_response
 
-    if not result.series:
-        raise ParameterError("a point's readings need the run's contact forces: run it without metrics_only")
     if not (isinstance(every, int | np.integer) and every >= 1):
         raise ParameterError(f"every = {every!r}: readings are taken every whole number of steps, 1 or more")
-    x0 = check_points(at, result.scenario, result.settings)
-    dQ = np.atleast_2d(result.series["dQ"])
+    x0, dQ, settings, spectra = _reading_inputs(result, at)
     steps = np.arange(0, dQ.shape[1], every)
     xw = wheel_tracks(result)[:, steps]
-    settings = kernel_settings(result.settings)
-    spectra = spectra_of(dQ, int(round(settings.memory / settings.dt)) + 1)  # each wheel's force, once
+    size = 2 * (spectra.shape[1] - 1)  # the FFTs' length
+    forces = [np.ascontiguousarray(f[::-1]) for f in dQ]  # each wheel's, backwards: the near sums' order
     behind, ahead = grid()
     out = {}
     for q in quantities:
@@ -272,13 +262,11 @@ def point_histories(
         for b in range(xw.shape[0]):
             xi = _distances(x0[:, None] - xw[b][None, :], q)  # [point, reading]
             total += steady_response(result.track, result.speed, xi, q, result.wagon.static_load)
-            force = np.ascontiguousarray(dQ[b, ::-1])
             # each tail shape convolved with the wheel's force, once for all points
-            size = 2 * (spectra.shape[1] - 1)
             tails = np.ascontiguousarray(convolved_spectra(spectra[b], split.tail_spectra(size), dQ.shape[1])[:, steps])
             for g, side in _sides(xi, behind, ahead):
                 first_row = 0 if g[0] < 0 else behind.size  # split's rows: behind, then ahead
-                side_readings(force, split.near, split.coefficients, tails, first_row, g.size, float(g[0]),
+                side_readings(forces[b], split.near, split.coefficients, tails, first_row, g.size, float(g[0]),
                               SPACING, xi, side, steps, total)  # fmt: skip
         out[q] = total
     return out
@@ -291,16 +279,10 @@ def reference_histories(
     point passes, the wheel's force convolved with the row's kernel (by FFT, 64 rows at a time), read where the
     point is between the rows. The reference the split kernels are checked against; slower (a full
     convolution per row, for the few steps a point spends near it)."""
-    from .kernel import kernel_settings
-    from .track_response import convolved_rows, spectra_of, steady_response
+    from .track_response import convolved_rows, steady_response
 
-    if not result.series:
-        raise ParameterError("a point's readings need the run's contact forces: run it without metrics_only")
-    x0 = check_points(at, result.scenario, result.settings)
+    x0, dQ, settings, spectra = _reading_inputs(result, at)
     xw = wheel_tracks(result)
-    dQ = np.atleast_2d(result.series["dQ"])
-    settings = kernel_settings(result.settings)
-    spectra = spectra_of(dQ, int(round(settings.memory / settings.dt)) + 1)  # each wheel's force, once
     out = {}
     for q in quantities:
         total = np.zeros((x0.size, xw.shape[1]))
@@ -320,6 +302,20 @@ def reference_histories(
                 total[p, i] += (1 - f) * field[j, i] + f * field[j + 1, i]
         out[q] = total
     return out
+
+
+def _reading_inputs(result: Result, at: ArrayLike) -> tuple[NDArray, NDArray, SolverSettings, NDArray]:
+    """What both readers take from a run: the points ``at`` (checked), each wheel's dynamic force ``dQ[b, i]``,
+    the kernels' settings and the forces' spectra (:func:`wheelflat.track_response.spectra_of`)."""
+    from .kernel import kernel_settings
+    from .track_response import spectra_of
+
+    if not result.series:
+        raise ParameterError("a point's readings need the run's contact forces: run it without metrics_only")
+    x0 = check_points(at, result.scenario, result.settings)
+    dQ = np.atleast_2d(result.series["dQ"])
+    settings = kernel_settings(result.settings)
+    return x0, dQ, settings, spectra_of(dQ, int(round(settings.memory / settings.dt)) + 1)
 
 
 def _distances(xi: NDArray, quantity: str) -> NDArray:

@@ -177,8 +177,7 @@ def convolved_rows(spectrum: NDArray, weights: NDArray, n: int) -> NDArray:
     size = 2 * (spectrum.size - 1)
     out = np.empty((weights.shape[0], n))
     for c in range(0, weights.shape[0], 64):
-        block = np.fft.rfft(weights[c : c + 64], size, axis=1) * spectrum[None, :]
-        out[c : c + 64] = np.fft.irfft(block, size, axis=1)[:, :n]
+        out[c : c + 64] = convolved_spectra(spectrum, np.fft.rfft(weights[c : c + 64], size, axis=1), n)
     return out
 
 

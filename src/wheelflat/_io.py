@@ -10,6 +10,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from ._signals import interrupts_deferred
+
 
 def write_atomic(path: Path, write: Any) -> None:
     """Call ``write(tmp_path)`` then rename the temporary file onto ``path``."""
@@ -39,7 +41,8 @@ def write_atomic_many(
 ) -> None:
     """Write every file to a temporary name beside it, then rename them all into place.
 
-    An interruption before the renames leaves every old file (or none) and no temporary file. With
+    An interruption before the renames leaves every old file (or none) and no temporary file; Ctrl-C while
+    the writers run is held until they end, then raised before the first rename. With
     ``replace=False`` no existing file is replaced, not even one that another process wrote while this one
     worked: each is linked into place, which fails where the name exists (then none of them is kept).
     ``committing`` is called once every file is written, just before the renames: the moment the work
@@ -47,18 +50,22 @@ def write_atomic_many(
     """
     temps: list[tuple[str, Path]] = []
     try:
-        for path, write in items:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-            os.close(fd)
-            temps.append((tmp, path))
-            try:
-                write(Path(tmp))
-            except Exception as e:
-                raise write_error(e, path) from None
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)
+        # Ctrl-C is held while the writers run and raised before the renames: a KeyboardInterrupt inside
+        # xarray's to_netcdf leaves its file lock taken, and closing the file on the way out then waits on it
+        # for ever (a deadlock, seen about once in 100-200 interrupted sweeps).
+        with interrupts_deferred():
+            for path, write in items:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+                os.close(fd)
+                temps.append((tmp, path))
+                try:
+                    write(Path(tmp))
+                except Exception as e:
+                    raise write_error(e, path) from None
+                umask = os.umask(0)
+                os.umask(umask)
+                os.chmod(tmp, 0o666 & ~umask)
         if committing is not None:
             committing()
         if replace:

@@ -83,8 +83,24 @@ class SplitKernels:
             kept[size] = np.fft.rfft(self.tails, size, axis=1)
         return np.asarray(kept[size])
 
+    def differences(self, rows: int, apart: int) -> tuple[NDArray, NDArray]:
+        """The near weights and tail coefficients of the differences of rows ``apart`` rows apart within each
+        side's ``rows`` rows (``near[m] - near[m + apart]``, behind then ahead, ``rows - apart`` each): the
+        kernels of a reading at one distance less the reading ``apart`` grid spacings further on, one reading
+        for two (:func:`wheelflat.track_points.point_differences`); kept for the next runs."""
+        kept = self.__dict__.setdefault("_differences", {})  # not a field: not compared, not stored
+        if (rows, apart) not in kept:
+            kept.clear()  # one spacing at a time: 7 MB at the default dt
+            pairs = [(np.arange(f, f + rows - apart), np.arange(f + apart, f + rows)) for f in (0, rows)]
+            kept[rows, apart] = tuple(
+                np.ascontiguousarray(np.vstack([a[lo] - a[hi] for lo, hi in pairs]))
+                for a in (self.near, self.coefficients)
+            )
+        near, coefficients = kept[rows, apart]
+        return near, coefficients
+
     def __getstate__(self) -> dict[str, Any]:
-        return {k: v for k, v in self.__dict__.items() if k != "_spectra"}  # sent to a worker without them
+        return {k: v for k, v in self.__dict__.items() if not k.startswith("_")}  # sent without what it keeps
 
 
 def split_kernels(weights: NDArray, dt: float, tolerance: float = TAIL_TOLERANCE) -> SplitKernels:
@@ -131,8 +147,9 @@ def side_readings(
     (no force before step 0) plus the tail shapes' convolutions ``tails[r, k]`` (at the steps) with the two
     rows' coefficients alike. ``reversed_force`` is ``dQ[::-1]``, so that the sums run along contiguous memory.
 
-    Two readings of a point between the same rows, one after the other, are summed together: each weight is
-    read once for both (the sums are limited by the memory's reads, not the multiplications)."""
+    Up to four readings of a point between the same rows, one after the other, are summed together: each weight
+    is read once for them all, and their sums run side by side (the loop is limited by the loads and the
+    multiplications' latency, not their number: four at a time run about 1.7 times as fast as two)."""
     n = reversed_force.size
     n_near = near.shape[1]
     readings = distances.shape[1]
@@ -144,47 +161,115 @@ def side_readings(
                 continue
             m, f = _between(distances[p, k], start, spacing, rows)
             i = steps[k]
-            pair = False
-            if k + 1 < readings and inside[p, k + 1] and i + 1 >= n_near:
-                m2, f2 = _between(distances[p, k + 1], start, spacing, rows)
-                pair = m2 == m
+            group = 1  # how many readings from k share the rows and a whole near span
+            if i + 1 >= n_near:
+                while group < 4 and k + group < readings and inside[p, k + group]:
+                    if _between(distances[p, k + group], start, spacing, rows)[0] != m:
+                        break
+                    group += 1
             a = near[first_row + m]
             b = near[first_row + m + 1]
             ca = coefficients[first_row + m]
             cb = coefficients[first_row + m + 1]
-            if pair:
-                x = reversed_force[n - 1 - i : n - 1 - i + n_near]
-                y = reversed_force[n - 1 - steps[k + 1] : n - 1 - steps[k + 1] + n_near]
-                s0 = 0.0
-                s1 = 0.0
-                t0 = 0.0
-                t1 = 0.0
+            if group == 4:
+                f1 = _between(distances[p, k + 1], start, spacing, rows)[1]
+                f2 = _between(distances[p, k + 2], start, spacing, rows)[1]
+                f3 = _between(distances[p, k + 3], start, spacing, rows)[1]
+                x0 = reversed_force[n - 1 - i : n - 1 - i + n_near]
+                x1 = reversed_force[n - 1 - steps[k + 1] : n - 1 - steps[k + 1] + n_near]
+                x2 = reversed_force[n - 1 - steps[k + 2] : n - 1 - steps[k + 2] + n_near]
+                x3 = reversed_force[n - 1 - steps[k + 3] : n - 1 - steps[k + 3] + n_near]
+                s0, s1, t0, t1, u0, u1, v0, v1 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
                 for j in range(n_near):
-                    s0 += a[j] * x[j]
-                    s1 += b[j] * x[j]
-                    t0 += a[j] * y[j]
-                    t1 += b[j] * y[j]
+                    aj = a[j]
+                    bj = b[j]
+                    s0 += aj * x0[j]
+                    s1 += bj * x0[j]
+                    t0 += aj * x1[j]
+                    t1 += bj * x1[j]
+                    u0 += aj * x2[j]
+                    u1 += bj * x2[j]
+                    v0 += aj * x3[j]
+                    v1 += bj * x3[j]
+                for r in range(tails.shape[0]):
+                    s0 += ca[r] * tails[r, k]
+                    s1 += cb[r] * tails[r, k]
+                    t0 += ca[r] * tails[r, k + 1]
+                    t1 += cb[r] * tails[r, k + 1]
+                    u0 += ca[r] * tails[r, k + 2]
+                    u1 += cb[r] * tails[r, k + 2]
+                    v0 += ca[r] * tails[r, k + 3]
+                    v1 += cb[r] * tails[r, k + 3]
+                out[p, k] += (1.0 - f) * s0 + f * s1
+                out[p, k + 1] += (1.0 - f1) * t0 + f1 * t1
+                out[p, k + 2] += (1.0 - f2) * u0 + f2 * u1
+                out[p, k + 3] += (1.0 - f3) * v0 + f3 * v1
+                k += 4
+                continue
+            if group >= 2:
+                f1 = _between(distances[p, k + 1], start, spacing, rows)[1]
+                x0 = reversed_force[n - 1 - i : n - 1 - i + n_near]
+                x1 = reversed_force[n - 1 - steps[k + 1] : n - 1 - steps[k + 1] + n_near]
+                s0, s1, t0, t1 = 0.0, 0.0, 0.0, 0.0
+                for j in range(n_near):
+                    s0 += a[j] * x0[j]
+                    s1 += b[j] * x0[j]
+                    t0 += a[j] * x1[j]
+                    t1 += b[j] * x1[j]
                 for r in range(tails.shape[0]):
                     s0 += ca[r] * tails[r, k]
                     s1 += cb[r] * tails[r, k]
                     t0 += ca[r] * tails[r, k + 1]
                     t1 += cb[r] * tails[r, k + 1]
                 out[p, k] += (1.0 - f) * s0 + f * s1
-                out[p, k + 1] += (1.0 - f2) * t0 + f2 * t1
+                out[p, k + 1] += (1.0 - f1) * t0 + f1 * t1
                 k += 2
                 continue
             length = min(n_near, i + 1)
-            x = reversed_force[n - 1 - i : n - 1 - i + length]
-            s0 = 0.0
-            s1 = 0.0
+            x0 = reversed_force[n - 1 - i : n - 1 - i + length]
+            s0, s1 = 0.0, 0.0
             for j in range(length):
-                s0 += a[j] * x[j]
-                s1 += b[j] * x[j]
+                s0 += a[j] * x0[j]
+                s1 += b[j] * x0[j]
             for r in range(tails.shape[0]):
                 s0 += ca[r] * tails[r, k]
                 s1 += cb[r] * tails[r, k]
             out[p, k] += (1.0 - f) * s0 + f * s1
             k += 1
+
+
+def folded_convolutions(spectrum: NDArray, weight_spectra: NDArray, count: int, every: int) -> NDArray:
+    """``sum_j w_r[j] x[i - j]`` at the steps ``i = 0, every, 2 every, ...`` (``count`` of them) for each row r,
+    from x's rfft ``spectrum`` and the rows' own rfft at the same length N (a multiple of ``every``), by one
+    inverse FFT N / every long per row: the DFT of a sequence taken every e-th sample is the sum of its
+    spectrum's e bands of N / e bins, over e (the aliasing that decimation causes, exactly), so the products
+    are folded before the inverse FFT rather than the whole convolution made and most of it dropped."""
+    size = 2 * (spectrum.size - 1)
+    if size % every:
+        raise ValueError(f"the FFTs' length {size} is not a multiple of every = {every}")
+    folded = np.empty((weight_spectra.shape[0], size // every // 2 + 1), dtype=np.complex128)
+    _fold_products(spectrum, weight_spectra, every, folded)
+    return np.fft.irfft(folded, size // every, axis=1)[:, :count] / every
+
+
+@njit(cache=True)
+def _fold_products(spectrum: NDArray, weight_spectra: NDArray, every: int, out: NDArray) -> None:
+    """``out[r, q] = sum_l Y_r[q + l M]``, ``Y_r = weight_spectra[r] spectrum`` on the whole circle of N bins
+    (past the half, the conjugate of its mirror bin), ``M = N / every``, for q up to M / 2."""
+    half = spectrum.size - 1
+    size = 2 * half
+    m = size // every
+    for r in range(weight_spectra.shape[0]):
+        w = weight_spectra[r]
+        for q in range(out.shape[1]):
+            s = 0j
+            for band in range(every):
+                i = q + band * m
+                if i <= half:
+                    s += w[i] * spectrum[i]
+                else:
+                    s += (w[size - i] * spectrum[size - i]).conjugate()
+            out[r, q] = s
 
 
 @njit(cache=True, inline="always")

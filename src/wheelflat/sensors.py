@@ -18,13 +18,14 @@ dt)``, 2 % below the analogue's at 4 f_c for dt = 10 us.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .params import ParameterError
+from .params import ParameterError, Track
 
 if TYPE_CHECKING:
     from .results import Result
@@ -75,12 +76,20 @@ def band_limited(
     at ``rate_hz`` [Hz] (default the input's). The last axis is time. The cut-off must be below the output's
     Nyquist frequency, ``rate / 2``: above it the filter would not keep the sampled signal free of aliases
     (``name`` is the cut-off's name in that message)."""
-    from scipy.signal import butter, sosfilt
+    from scipy.signal import sosfilt
 
     every = check_filter(dt, cutoff_hz, order, rate_hz, name)
-    sos = butter(order, cutoff_hz, btype="low", fs=1.0 / dt, output="sos")
-    filtered = sosfilt(sos, np.asarray(signal, dtype=float), axis=-1)
+    filtered = sosfilt(_butterworth(order, float(cutoff_hz), 1.0 / dt), np.asarray(signal, dtype=float), axis=-1)
     return np.asarray(filtered[..., ::every])
+
+
+@functools.lru_cache(maxsize=16)
+def _butterworth(order: int, cutoff_hz: float, rate_hz: float) -> NDArray:
+    """The low-pass's second-order sections (scipy's design, the bilinear transform pre-warped at the cut-off),
+    made once for the cases of a study."""
+    from scipy.signal import butter
+
+    return np.asarray(butter(order, cutoff_hz, btype="low", fs=rate_hz, output="sos"))  # sosfilt takes it writable
 
 
 def axlebox_acceleration(
@@ -195,8 +204,7 @@ def wild_readings(
     default): ``(centres [m], calibration [-], readings [N])``, ``readings[c, k]`` the calibrated difference of
     the shear forces at crib c's two bridges at step ``k * every``, ``calibration (S(x_c - g/2) - S(x_c +
     g/2))``: a wheel's force while it is between them."""
-    from .track_points import point_histories
-    from .track_response import steady_response
+    from .track_points import point_differences
 
     check_cribs(cribs)
     a = result.track.sleeper_spacing
@@ -207,9 +215,16 @@ def wild_readings(
         )
     half = 0.5 * gauge_spacing
     centres = [round(first_crib + i * a, 12) for i in range(cribs)]  # without the round-off of the sum
-    gauges = [x + s for x in centres for s in (-half, half)]
-    shear = point_histories(result, gauges, ("shear",), every)["shear"]
-    # a static load rolled over the crib reads most with the wheel at either bridge: S(-g) - S(0+)
-    static = steady_response(result.track, 0.0, [-gauge_spacing, 1e-12], "shear")
-    calibration = 1.0 / float(static[0] - static[1])
-    return centres, calibration, calibration * (shear[0::2] - shear[1::2])
+    difference = point_differences(result, [x - half for x in centres], gauge_spacing, "shear", every)
+    calibration = _calibration(result.track, float(gauge_spacing))
+    return centres, calibration, calibration * difference
+
+
+@functools.lru_cache(maxsize=16)
+def _calibration(track: Track, gauge_spacing: float) -> float:
+    """The factor from a crib's shear difference to the force [-]: a static load rolled over the crib reads most
+    with the wheel at either bridge, ``S(-g) - S(0+)``."""
+    from .track_response import steady_response
+
+    static = steady_response(track, 0.0, [-gauge_spacing, 1e-12], "shear")
+    return 1.0 / float(static[0] - static[1])

@@ -116,11 +116,23 @@ def moving_frame_response(
     offset : d, ahead of the load for d > 0, behind for d < 0 [m]; an array gives an axis after omega's
     quantity : a key of :data:`RESPONSES`
     """
-    if quantity not in RESPONSES:
-        raise ParameterError(f"track quantity {quantity!r} is not one of {', '.join(RESPONSES)}")
     offsets = np.atleast_1d(np.asarray(offset, dtype=float)).ravel()
     if quantity == "shear" and np.any(offsets == 0.0):
         raise ParameterError("the rail's shear force jumps by the load under it: read it at an offset other than 0 m")
+    om = np.asarray(omega, dtype=float)
+    roots, terms = moving_frame_poles(track, speed, om, quantity)
+    return np.stack([residue_sum(roots[j], terms[j], offsets) for j in range(roots.shape[0])]).reshape(
+        om.shape + np.shape(offset)
+    )
+
+
+def moving_frame_poles(
+    track: Track, speed: float, omega: FloatArray | float, quantity: str
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """The poles in k of :func:`moving_frame_response`'s integrand and their residues, ``roots[j]`` and
+    ``terms[j]`` for each frequency ``omega[j]`` [rad/s] (flattened): what :func:`residue_sum` takes."""
+    if quantity not in RESPONSES:
+        raise ParameterError(f"track quantity {quantity!r} is not one of {', '.join(RESPONSES)}")
     om = np.asarray(omega, dtype=float)
     Om = om.reshape(-1, 1)
     V = float(speed)
@@ -154,9 +166,7 @@ def moving_frame_response(
     roots = np.linalg.eigvals(companion).astype(complex)
     dden = den[:, 1:] * np.arange(1, deg + 1)
     terms = _polyval(num, roots) / _polyval(dden, roots)
-    return np.stack([residue_sum(roots[j], terms[j], offsets) for j in range(roots.shape[0])]).reshape(
-        om.shape + np.shape(offset)
-    )
+    return roots, terms
 
 
 def residue_sum(roots: NDArray[np.complex128], terms: NDArray[np.complex128], offsets: FloatArray) -> NDArray:

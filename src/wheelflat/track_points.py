@@ -243,17 +243,45 @@ def point_histories(
     through the kernels of :func:`split_table` (within :attr:`wheelflat.point_memory.SplitKernels.bound` times
     the largest force of :func:`reference_histories`, which convolves the whole kernels): a reading costs the
     near span's lags, so readings at every ``every``-th step cost that much less."""
-    from .point_memory import side_readings
-    from .track_response import convolved_spectra, steady_response
-
     if not (isinstance(every, int | np.integer) and every >= 1):
         raise ParameterError(f"every = {every!r}: readings are taken every whole number of steps, 1 or more")
-    x0, dQ, settings, spectra = _reading_inputs(result, at)
+    return _histories(result, at, quantities, every, 0)
+
+
+def point_differences(result: Result, at: ArrayLike, apart: float, quantity: str, every: int = 1) -> NDArray:
+    """The history of ``quantity`` at each track position of ``at`` less its history ``apart`` [m] further on:
+    ``out[p, k] = h(x_p) - h(x_p + apart)`` at the steps ``k * every`` (:func:`point_histories`' readings), as a
+    pair of gauges in a crib reads it (:func:`wheelflat.sensors.wild_readings`). Where ``apart`` is a whole
+    number of the grid's spacings and both points are on one side of a wheel, the two readings are one, through
+    the differences of the split kernels' rows (:meth:`wheelflat.point_memory.SplitKernels.differences`): the
+    same sums in another order, for half the cost."""
+    x0 = np.atleast_1d(np.asarray(at, dtype=float))
+    rows = apart / SPACING
+    if not (isinstance(every, int | np.integer) and every >= 1):
+        raise ParameterError(f"every = {every!r}: readings are taken every whole number of steps, 1 or more")
+    if not (np.isfinite(apart) and apart > 0):
+        raise ParameterError(f"apart = {apart!r} m: the second point of a pair is further on, more than 0 m")
+    if abs(rows - round(rows)) > 1e-9 or not 1 <= round(rows) <= int(round(REACH / SPACING)) - 1:
+        h = point_histories(result, np.r_[x0, x0 + apart], (quantity,), every)[quantity]
+        return np.asarray(h[: x0.size] - h[x0.size :])
+    check_points(x0 + apart, result.scenario, result.settings)
+    return _histories(result, x0, (quantity,), every, int(round(rows)))[quantity]
+
+
+def _histories(result: Result, at: ArrayLike, quantities: Sequence[str], every: int, apart: int) -> dict[str, NDArray]:
+    """:func:`point_histories` (``apart`` = 0), or with ``apart`` rows of the grid the differences of
+    :func:`point_differences`."""
+    from .point_memory import folded_convolutions, side_readings
+    from .point_static import steady_rows
+
+    x0, dQ, settings, spectra = _reading_inputs(result, at, every)
     steps = np.arange(0, dQ.shape[1], every)
     xw = wheel_tracks(result)[:, steps]
     size = 2 * (spectra.shape[1] - 1)  # the FFTs' length
     forces = [np.ascontiguousarray(f[::-1]) for f in dQ]  # each wheel's, backwards: the near sums' order
     behind, ahead = grid()
+    rows = behind.size
+    load = result.wagon.static_load
     out = {}
     for q in quantities:
         total = np.zeros((x0.size, steps.size))
@@ -261,13 +289,31 @@ def point_histories(
         assert split.near.shape[0] == behind.size + ahead.size, "split_table's cache is not the grid's"
         for b in range(xw.shape[0]):
             xi = _distances(x0[:, None] - xw[b][None, :], q)  # [point, reading]
-            total += steady_response(result.track, result.speed, xi, q, result.wagon.static_load)
+            total += steady_rows(result.track, result.speed, xi, q, load)
             # each tail shape convolved with the wheel's force, once for all points
-            tails = np.ascontiguousarray(convolved_spectra(spectra[b], split.tail_spectra(size), dQ.shape[1])[:, steps])
-            for g, side in _sides(xi, behind, ahead):
-                first_row = 0 if g[0] < 0 else behind.size  # split's rows: behind, then ahead
-                side_readings(forces[b], split.near, split.coefficients, tails, first_row, g.size, float(g[0]),
-                              SPACING, xi, side, steps, total)  # fmt: skip
+            tails = folded_convolutions(spectra[b], split.tail_spectra(size), steps.size, every)
+            readings = [(xi, total, None)]
+            if apart:  # the second points, and where both of a pair are on one side of the wheel, one reading
+                xi2 = _distances(x0[:, None] + apart * SPACING - xw[b][None, :], q)
+                total -= steady_rows(result.track, result.speed, xi2, q, load)
+                near, coefficients = split.differences(rows, apart)
+                last = behind[rows - 1 - apart]  # the furthest first point of a pair that is one reading, each side
+                pair_behind = (xi >= behind[0]) & (xi <= last) & (xi2 < 0)
+                pair_ahead = (xi >= 0) & (xi <= ahead[rows - 1 - apart]) & (xi2 >= 0) & (xi2 <= ahead[-1])
+                for side, first_row, start in ((pair_behind, 0, behind[0]), (pair_ahead, rows - apart, 0.0)):
+                    if side.any():
+                        side_readings(forces[b], near, coefficients, tails, first_row, rows - apart, float(start),
+                                      SPACING, xi, side, steps, total)  # fmt: skip
+                alone = ~(pair_behind | pair_ahead)
+                second = np.zeros_like(total)
+                readings = [(xi, total, alone), (xi2, second, alone)]
+            for d, into, where in readings:
+                for g, side in _sides(d, behind, ahead):
+                    first_row = 0 if g[0] < 0 else behind.size  # split's rows: behind, then ahead
+                    side_readings(forces[b], split.near, split.coefficients, tails, first_row, g.size, float(g[0]),
+                                  SPACING, d, side if where is None else side & where, steps, into)  # fmt: skip
+            if apart:
+                total -= second
         out[q] = total
     return out
 
@@ -304,9 +350,10 @@ def reference_histories(
     return out
 
 
-def _reading_inputs(result: Result, at: ArrayLike) -> tuple[NDArray, NDArray, SolverSettings, NDArray]:
+def _reading_inputs(result: Result, at: ArrayLike, every: int = 1) -> tuple[NDArray, NDArray, SolverSettings, NDArray]:
     """What both readers take from a run: the points ``at`` (checked), each wheel's dynamic force ``dQ[b, i]``,
-    the kernels' settings and the forces' spectra (:func:`wheelflat.track_response.spectra_of`)."""
+    the kernels' settings and the forces' spectra (:func:`wheelflat.track_response.spectra_of`, a length that
+    ``every`` divides)."""
     from .kernel import kernel_settings
     from .track_response import spectra_of
 
@@ -315,7 +362,7 @@ def _reading_inputs(result: Result, at: ArrayLike) -> tuple[NDArray, NDArray, So
     x0 = check_points(at, result.scenario, result.settings)
     dQ = np.atleast_2d(result.series["dQ"])
     settings = kernel_settings(result.settings)
-    return x0, dQ, settings, spectra_of(dQ, int(round(settings.memory / settings.dt)) + 1)
+    return x0, dQ, settings, spectra_of(dQ, int(round(settings.memory / settings.dt)) + 1, every)
 
 
 def _distances(xi: NDArray, quantity: str) -> NDArray:

@@ -140,11 +140,11 @@ UNDER_WHEELS = {
 STRESSES_UNDER_WHEELS = {"rail_foot_stress_max_Pa": "foot", "rail_head_compression_max_Pa": "head"}
 
 
-def spectra_of(x: NDArray, n_weights: int) -> NDArray:
-    """The rfft of each row of ``x`` zero-padded past its convolution with ``n_weights`` weights (to
-    :func:`fast_length`): what :func:`convolved_rows` takes (numpy's FFT: scipy.signal costs a second to
-    import)."""
-    return np.fft.rfft(x, fast_length(x.shape[-1] + n_weights - 1), axis=-1)
+def spectra_of(x: NDArray, n_weights: int, multiple: int = 1) -> NDArray:
+    """The rfft of each row of ``x`` zero-padded past its convolution with ``n_weights`` weights (to a
+    ``multiple`` of :func:`fast_length`): what :func:`convolved_rows` takes (numpy's FFT: scipy.signal costs a
+    second to import)."""
+    return np.fft.rfft(x, multiple * fast_length(-(-(x.shape[-1] + n_weights - 1) // multiple)), axis=-1)
 
 
 def fast_length(n: int) -> int:

@@ -1,0 +1,89 @@
+"""The static loads' shape along a fixed point's readings: :func:`wheelflat.track_response.steady_response` at
+the distances a point passes, evaluated by its residues as the wheel moves on.
+
+A point's distance from a wheel falls by the same amount every reading, ``d_k = d_0 - k V dt`` (``every`` steps
+apart), so each pole's exponential ``exp(i r d_k)`` is the last one times ``exp(-i r V dt)``: one complex
+product per pole and reading in place of an exponential, the exponential taken afresh every :data:`ANCHOR`
+readings, where the side of the wheel changes, and wherever the distances do not step evenly, which keeps the
+products' round-off to a few units in the last place of the largest value (module :mod:`wheelflat.track`'s
+``residue_sum`` gives the same sums, one exponential each).
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ._jit import njit
+from .params import Track
+
+#: readings between two exponentials taken afresh (each product adds round-off of about 1e-16 of the value)
+ANCHOR = 32
+
+
+def steady_rows(track: Track, speed: float, offsets: NDArray, quantity: str, load: float) -> NDArray:
+    """The steady response to a constant ``load`` [N] riding at ``speed`` [m/s] at ``offsets[p, k]`` from it [m],
+    each row the distances one point passes (any distances are read right; evenly stepped ones fast): what
+    :func:`wheelflat.track_response.steady_response` gives, in the unit of :data:`wheelflat.track.RESPONSES`
+    times N."""
+    from .params import ParameterError
+
+    d = np.ascontiguousarray(np.atleast_2d(np.asarray(offsets, dtype=float)))
+    if quantity == "shear" and np.any(d == 0.0):
+        raise ParameterError("the rail's shear force jumps by the load under it: read it at an offset other than 0 m")
+    out = np.empty(d.shape)
+    _residue_rows(*_poles(track, float(speed), quantity), d, load, out)
+    return out.reshape(np.shape(offsets))
+
+
+@functools.lru_cache(maxsize=32)
+def _poles(track: Track, speed: float, quantity: str) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+    """The constant load's poles and residues (:func:`wheelflat.track.moving_frame_poles`), those ahead of the
+    load (decaying for d >= 0) then those behind, made once for the cases at one speed."""
+    from .track import moving_frame_poles
+
+    roots, terms = moving_frame_poles(track, speed, 0.0, quantity)
+    up = roots[0].imag > 0
+    return roots[0][up], terms[0][up], roots[0][~up], terms[0][~up]
+
+
+@njit(cache=True)
+def _residue_rows(
+    ahead: NDArray, terms_ahead: NDArray, behind: NDArray, terms_behind: NDArray, d: NDArray, load: float,
+    out: NDArray,
+) -> None:  # fmt: skip
+    """``out[p, k] = load Re(i sum Res exp(i r d))`` over the poles ``ahead`` for ``d >= 0``, ``-i sum`` over
+    ``behind`` for d < 0 (track.residue_sum), each exponential the last one's times the step's where the
+    distances step evenly (module docstring)."""
+    n = max(ahead.size, behind.size)
+    decay = max(np.max(np.abs(ahead.imag)) if ahead.size else 0.0, np.max(np.abs(behind.imag)) if behind.size else 0.0)
+    e = np.empty(n, dtype=np.complex128)
+    f = np.empty(n, dtype=np.complex128)
+    for p in range(d.shape[0]):
+        anchor = -ANCHOR
+        first = 0.0
+        step = 0.0
+        side = True
+        for k in range(d.shape[1]):
+            x = d[p, k]
+            here = x >= 0.0
+            poles = ahead if here else behind
+            terms = terms_ahead if here else terms_behind
+            expected = first + (k - anchor) * step
+            if k - anchor < ANCHOR and here == side and abs(x - expected) <= 1e-12 * (1.0 + abs(x)):
+                for j in range(poles.size):
+                    e[j] *= f[j]
+            else:
+                anchor, first, side = k, x, here
+                step = d[p, k + 1] - x if k + 1 < d.shape[1] else 0.0
+                if not abs(step) * decay < 20.0:  # a step's factor could overflow: each exponential afresh
+                    step = np.nan
+                for j in range(poles.size):
+                    e[j] = np.exp(1j * poles[j] * x)
+                    f[j] = np.exp(1j * poles[j] * step)
+            s = 0j
+            for j in range(poles.size):
+                s += terms[j] * e[j]
+            out[p, k] = load * ((1j * s).real if here else (-1j * s).real)

@@ -43,7 +43,8 @@ from .study.cases import (
     dimension_name,
 )
 from .study.dataset import assemble, open_study, stored_spec, study_frame, write_dataset
-from .study.signals import SignalSpec, SignalStage, write_signals
+from .study.signals import SignalSpec, write_signals
+from .study.stage import SignalStage
 from .study.store import CaseStore, record_check, valid_record
 from .study.tasks import batch_task, compute, kernel_task, plan_batches
 from .sweepspec import SweepSpec

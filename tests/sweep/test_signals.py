@@ -61,12 +61,14 @@ def test_a_signal_study_keeps_what_each_runs_instruments_read_and_resumes(tmp_pa
     # store comes out the same
     assert main(["sweep", "--out", str(out), *ARGS]) == 0
     assert json.loads(capsys.readouterr().out)["computed"] == 0
-    staged = sorted((tmp_path / "s.signals.d").glob("*.npz"))
-    assert len(staged) == 4
+    staged = sorted((tmp_path / "s.signals.d").glob("*.npz"))  # a file per batch
+    with np.load(staged[0]) as f:
+        in_file = len(f["keys"])
+    assert 1 <= len(staged) <= 4 and 1 <= in_file <= 4
     staged[0].write_bytes(staged[0].read_bytes()[:-100])
     assert main(["sweep", "--out", str(out), *ARGS]) == 0
     said = capsys.readouterr()
-    assert json.loads(said.out)["computed"] == 1 and "did not check" in said.err
+    assert json.loads(said.out)["computed"] == in_file and "did not check" in said.err
     again = xr.open_zarr(tmp_path / "s.signals.zarr").load()
     for name in ("contact_force", "axlebox_acceleration", "wild_reading", "rail_acceleration"):
         np.testing.assert_array_equal(again[name].values, ds[name].values)

@@ -22,16 +22,14 @@ The signals (:data:`SIGNALS`):
     the rail's acceleration [m/s^2] at the track positions ``rail_points`` [m] through accelerometers cut off
     at ``rail_cutoff_hz`` (:func:`wheelflat.sensors.rail_acceleration`).
 
-A study resumes as its metrics do: each finished case's signals are kept in ``<study>.signals.d/``, one file
-per case named by the hash of the case and the signals' settings, holding the digest of its arrays; a file
-that does not load or whose digest is not its content's is computed again, with a warning.
+A study resumes as its metrics do: each finished case's signals are kept in ``<study>.signals.d/``
+(:mod:`wheelflat.study.stage`: a file per batch of cases, holding the digest of its arrays), and a file that
+does not load or whose digest is not its content's has its cases computed again, with a warning.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
-import os
 import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -45,6 +43,7 @@ from ..scenario import Scenario
 
 if TYPE_CHECKING:
     from ..results import Result
+    from .stage import SignalStage
 
 #: signal name -> (its variable in the store, its own dimension, unit, long name)
 SIGNALS = {
@@ -54,6 +53,11 @@ SIGNALS = {
     "rail_acceleration": ("rail_acceleration", "point", "m s-2", "rail acceleration at a fixed point, band-limited"),
 }
 
+
+#: a chunk of the store holds about this much of one signal, uncompressed [bytes]: cases next to one another in
+#: the study's order (a chunk per case made a 1,000-case store of 2,000 small files, most of its
+#: writing time); reading one case reads its chunk
+CHUNK_BYTES = 2 << 20
 
 #: the track quantity that fixed points read for each signal that has them (track_points.split_table's)
 POINT_SIGNALS = {"wild": "shear", "rail_acceleration": "acceleration"}
@@ -144,77 +148,17 @@ def case_signals(result: Result, spec: SignalSpec) -> dict[str, NDArray]:
     return out
 
 
-def signal_key(case_key: str, spec: SignalSpec) -> str:
-    """The name of a case's signals: the hash of the case and the signals' settings [32 hex digits]."""
-    doc = json.dumps([case_key, spec.to_dict()], sort_keys=True)
-    return hashlib.sha256(doc.encode()).hexdigest()[:32]
-
-
-def _digest(arrays: dict[str, NDArray]) -> str:
-    h = hashlib.sha256()
-    for name in sorted(arrays):
-        a = arrays[name]
-        h.update(f"{name}:{a.dtype.str}:{a.shape}".encode())
-        h.update(np.ascontiguousarray(a).tobytes())
-    return h.hexdigest()
-
-
-class SignalStage:
-    """The finished cases' signals, one ``.npz`` each in ``<study>.signals.d/`` (module docstring)."""
-
-    def __init__(self, out: Path, spec: SignalSpec) -> None:
-        self.spec = spec
-        self.dir = out.with_suffix(".signals.d")
-        self.bad = 0
-
-    def path(self, case_key: str) -> Path:
-        return self.dir / f"{signal_key(case_key, self.spec)}.npz"
-
-    def put(self, case_key: str, arrays: dict[str, NDArray]) -> None:
-        """Keep one case's signals: written to a temporary name, then renamed (a file there is whole)."""
-        self.dir.mkdir(parents=True, exist_ok=True)
-        final = self.path(case_key)
-        tmp = final.with_name(f".{final.stem}.{os.getpid()}.tmp.npz")
-        np.savez(tmp, _digest=np.array(_digest(arrays)), **arrays)  # type: ignore[arg-type]
-        os.replace(tmp, final)
-
-    def get(self, case_key: str) -> dict[str, NDArray] | None:
-        """One case's signals, or None where there are none or they are not what was written."""
-        p = self.path(case_key)
-        if not p.exists():
-            return None
-        try:
-            with np.load(p, allow_pickle=False) as f:
-                arrays = {k: f[k] for k in f.files if k != "_digest"}
-                digest = str(f["_digest"])
-        except Exception:  # torn, truncated, not an npz
-            arrays, digest = {}, ""
-        want = {SIGNALS[n][0] for n in self.spec.names}
-        ok = set(arrays) == want and digest == _digest(arrays) and all(a.ndim == 2 for a in arrays.values())
-        if not ok:
-            self.bad += 1
-            return None
-        return arrays
-
-    def shapes(self, case_key: str) -> dict[str, tuple[int, ...]]:
-        """The shapes of one case's staged signals, read from the file's array headers (not its data, nor
-        checked: :meth:`get` checks them when it reads them)."""
-        import zipfile
-
-        from numpy.lib import format as npy
-
-        out = {}
-        with zipfile.ZipFile(self.path(case_key)) as z:
-            for name in z.namelist():
-                if name.endswith(".npy") and name != "_digest.npy":
-                    with z.open(name) as f:
-                        major, _ = npy.read_magic(f)
-                        header = npy.read_array_header_1_0 if major == 1 else npy.read_array_header_2_0
-                        out[name[:-4]] = tuple(header(f)[0])
-        return out
-
-    def has(self, case_key: str) -> bool:
-        return self.get(case_key) is not None
+def _case_chunks(shape: tuple[int, ...], case_bytes: int) -> tuple[int, ...]:
+    """A chunk's extent along the study's axes ``shape``: about :data:`CHUNK_BYTES` of cases of ``case_bytes``
+    each, neighbours in the study's C order (the last axis whole before the one before it)."""
+    budget = max(1, CHUNK_BYTES // case_bytes)
+    chunks = [1] * len(shape)
+    for axis in reversed(range(len(shape))):
+        chunks[axis] = min(shape[axis], budget)
+        if chunks[axis] < shape[axis]:
+            break
+        budget //= shape[axis]
+    return tuple(chunks)
 
 
 def write_signals(
@@ -231,7 +175,7 @@ def write_signals(
     every_dt = 1.0 / spec.rate_hz
     lengths = np.zeros(len(keys), dtype=np.int64)
     channels: dict[str, int] = {}
-    for i, k in enumerate(keys):  # the sizes first, from the files' headers: their data are read once, below
+    for i, k in enumerate(keys):  # the sizes first, from the stage's index: the files are read once, below
         staged = stage.shapes(k)
         lengths[i] = next(iter(staged.values()))[1]
         for v, (n_channels, _) in staged.items():
@@ -252,11 +196,9 @@ def write_signals(
         data[var] = ((*dims, cdim, "time"), np.full((*shape, channels[var], n_time), np.nan, dtype=np.float32),
                      {"long_name": long_name, "units": unit})  # fmt: skip
     data["samples"] = (dims, lengths.reshape(shape).astype(np.int32), {"long_name": "the case's samples", "units": "1"})
-    for i, k in enumerate(keys):
-        arrays = stage.get(k)
-        if arrays is None:  # pragma: no cover - every case was staged, and checked, before
-            raise RuntimeError(f"case {k}'s staged signals are not what was written")
-        idx = np.unravel_index(i, shape)
+    place = {k: i for i, k in enumerate(keys)}
+    for k, arrays in stage.read(keys):
+        idx = np.unravel_index(place[k], shape)
         for v, a in arrays.items():
             data[v][1][(*idx, slice(0, a.shape[0]), slice(0, a.shape[1]))] = a
     labels = {v: study[v] for v in study.data_vars}  # the metrics: the labels of each case
@@ -267,10 +209,10 @@ def write_signals(
         "sampling_rate_hz": spec.rate_hz,
         "modelled_wheels": wheels,
     }
-    encoding = {
-        var: {"chunks": (*(1,) * len(dims), ds.sizes[ds[var].dims[-2]], n_time)}
-        for var in (SIGNALS[n][0] for n in spec.names)
-    }
+    encoding = {}
+    for var in (SIGNALS[n][0] for n in spec.names):
+        n_channels = ds.sizes[ds[var].dims[-2]]
+        encoding[var] = {"chunks": (*_case_chunks(shape, 4 * n_channels * n_time), n_channels, n_time)}  # float32
     write_zarr(ds, store, encoding)
     if stage.bad:
         warnings.warn(f"{stage.dir}: {stage.bad} files of signals did not check and were computed again", stacklevel=2)

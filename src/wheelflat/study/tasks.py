@@ -17,7 +17,8 @@ from ..params import EnvironmentFault, SolverSettings, Track
 from ..scenario import Scenario
 from ..system import compile_system, window_steps
 from .progress import progress_bar
-from .signals import SignalSpec, SignalStage, case_signals
+from .signals import SignalSpec, case_signals
+from .stage import SignalStage
 from .store import SERIES_METRICS, CaseStore
 
 # a worker's share of a study's time steps is cut into about this many batches: fewer tasks cost less Dask
@@ -156,8 +157,7 @@ def compute(
                 for fut in as_completed(futures):
                     records = fut.result()
                     if stage is not None:  # the signals are kept before the journal says the case is done
-                        for key, _, arrays in records:
-                            stage.put(key, arrays)
+                        stage.put([(key, arrays) for key, _, arrays in records])
                         records = [(key, m) for key, m, _ in records]
                     store.append(records)
                     bar.advance(task, len(records))

@@ -13,7 +13,7 @@ quantity ``acceleration``), through the same filter.
 Reference: S. Butterworth, On the theory of filter amplifiers, *Wireless Engineer* 7 (1930) 536-541: the
 gain ``|H(f)| = 1 / sqrt(1 + (f / f_c)^(2 n))``. The filter here is its digital twin at the solver's rate (the
 bilinear transform, the cut-off pre-warped): the same gain at the warped ratio ``tan(pi f dt) / tan(pi f_c
-dt)``, 2 % below the analogue's at 4 f_c for dt = 10 us.
+dt)``, 2 % below the analogue's at 4 f_c for dt = 10 us (:mod:`wheelflat.lowpass`).
 """
 
 from __future__ import annotations
@@ -76,20 +76,11 @@ def band_limited(
     at ``rate_hz`` [Hz] (default the input's). The last axis is time. The cut-off must be below the output's
     Nyquist frequency, ``rate / 2``: above it the filter would not keep the sampled signal free of aliases
     (``name`` is the cut-off's name in that message)."""
-    from scipy.signal import sosfilt
+    from .lowpass import butterworth_sections, lowpass
 
     every = check_filter(dt, cutoff_hz, order, rate_hz, name)
-    filtered = sosfilt(_butterworth(order, float(cutoff_hz), 1.0 / dt), np.asarray(signal, dtype=float), axis=-1)
+    filtered = lowpass(signal, butterworth_sections(order, float(cutoff_hz), 1.0 / dt))
     return np.asarray(filtered[..., ::every])
-
-
-@functools.lru_cache(maxsize=16)
-def _butterworth(order: int, cutoff_hz: float, rate_hz: float) -> NDArray:
-    """The low-pass's second-order sections (scipy's design, the bilinear transform pre-warped at the cut-off),
-    made once for the cases of a study."""
-    from scipy.signal import butter
-
-    return np.asarray(butter(order, cutoff_hz, btype="low", fs=rate_hz, output="sos"))  # sosfilt takes it writable
 
 
 def axlebox_acceleration(

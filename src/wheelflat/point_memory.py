@@ -259,17 +259,19 @@ def _fold_products(spectrum: NDArray, weight_spectra: NDArray, every: int, out: 
     half = spectrum.size - 1
     size = 2 * half
     m = size // every
+    bins = out.shape[1]
+    out[:] = 0.0
     for r in range(weight_spectra.shape[0]):
         w = weight_spectra[r]
-        for q in range(out.shape[1]):
-            s = 0j
-            for band in range(every):
-                i = q + band * m
-                if i <= half:
-                    s += w[i] * spectrum[i]
-                else:
-                    s += (w[size - i] * spectrum[size - i]).conjugate()
-            out[r, q] = s
+        o = out[r]
+        for band in range(every):  # a band at a time, along contiguous bins
+            first = band * m
+            below = min(bins, half + 1 - first)  # bins q with first + q <= half: the spectrum itself
+            for q in range(max(below, 0)):
+                o[q] += w[first + q] * spectrum[first + q]
+            for q in range(max(below, 0), bins):  # past the half: the conjugate of the mirror bin
+                i = size - first - q
+                o[q] += (w[i] * spectrum[i]).conjugate()
 
 
 @njit(cache=True, inline="always")

@@ -58,32 +58,36 @@ def _residue_rows(
     ``behind`` for d < 0 (track.residue_sum), each exponential the last one's times the step's where the
     distances step evenly (module docstring)."""
     n = max(ahead.size, behind.size)
-    decay = max(np.max(np.abs(ahead.imag)) if ahead.size else 0.0, np.max(np.abs(behind.imag)) if behind.size else 0.0)
+    poles = np.zeros((2, n), dtype=np.complex128)  # row 0 ahead, row 1 behind; a missing pole has no residue
+    terms = np.zeros((2, n), dtype=np.complex128)
+    poles[0, : ahead.size] = ahead
+    terms[0, : ahead.size] = 1j * load * terms_ahead
+    poles[1, : behind.size] = behind
+    terms[1, : behind.size] = -1j * load * terms_behind
+    decay = np.max(np.abs(poles.imag)) if n else 0.0
     e = np.empty(n, dtype=np.complex128)
     f = np.empty(n, dtype=np.complex128)
     for p in range(d.shape[0]):
         anchor = -ANCHOR
         first = 0.0
         step = 0.0
-        side = True
+        side = 0
         for k in range(d.shape[1]):
             x = d[p, k]
-            here = x >= 0.0
-            poles = ahead if here else behind
-            terms = terms_ahead if here else terms_behind
+            here = 0 if x >= 0.0 else 1
             expected = first + (k - anchor) * step
             if k - anchor < ANCHOR and here == side and abs(x - expected) <= 1e-12 * (1.0 + abs(x)):
-                for j in range(poles.size):
+                for j in range(n):
                     e[j] *= f[j]
             else:
                 anchor, first, side = k, x, here
                 step = d[p, k + 1] - x if k + 1 < d.shape[1] else 0.0
                 if not abs(step) * decay < 20.0:  # a step's factor could overflow: each exponential afresh
                     step = np.nan
-                for j in range(poles.size):
-                    e[j] = np.exp(1j * poles[j] * x)
-                    f[j] = np.exp(1j * poles[j] * step)
-            s = 0j
-            for j in range(poles.size):
-                s += terms[j] * e[j]
-            out[p, k] = load * ((1j * s).real if here else (-1j * s).real)
+                for j in range(n):
+                    e[j] = np.exp(1j * poles[here, j] * x)
+                    f[j] = np.exp(1j * poles[here, j] * step)
+            s = 0.0
+            for j in range(n):
+                s += (terms[here, j] * e[j]).real
+            out[p, k] = s

@@ -199,10 +199,10 @@ def run_sweep(
 
 def _signals_stored(path: Path, signals: SignalSpec, spec: SweepSpec) -> bool:
     """Whether ``path`` is a signal store of this study with these signals, read whole."""
+    if not path.exists():  # (before xarray's import, half a second a new study need not wait for)
+        return False
     import xarray as xr
 
-    if not path.exists():
-        return False
     try:
         with xr.open_zarr(path) as ds:
             ds.load()

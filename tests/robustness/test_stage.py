@@ -20,14 +20,19 @@ def _records(seed: int, cases: int, samples: int) -> list:
             for i in range(cases)]  # fmt: skip
 
 
-def test_kept_signals_come_back_the_same_from_a_new_stage(tmp_path):
-    """Two batches (of other lengths), read back by the stage that wrote them and by a fresh one (a resumed
-    study's), bit for bit, with their shapes; a case not kept is not had."""
+@pytest.mark.parametrize("in_memory", [True, False])
+def test_kept_signals_come_back_the_same_from_a_new_stage(tmp_path, monkeypatch, in_memory):
+    """Two batches (of other lengths), read back by the stage that wrote them (from memory, or from the files
+    where they do not fit) and by a fresh one (a resumed study's), bit for bit, with their shapes; a case not
+    kept is not had."""
+    if not in_memory:
+        monkeypatch.setattr("wheelflat.study.stage.KEPT_BYTES", 0)
     first, second = _records(1, 3, 50), _records(2, 2, 80)
     stage = SignalStage(tmp_path / "s.nc", SPEC)
     stage.put(first)
     assert not stage.has("case2-0")
     stage.put(second)
+    assert bool(stage._kept) == in_memory
     for s in (stage, SignalStage(tmp_path / "s.nc", SPEC)):
         keys = [k for k, _ in first + second]
         assert all(s.has(k) for k in keys) and not s.has("other")
@@ -67,8 +72,8 @@ def test_a_damaged_an_old_and_another_studys_file_are_not_used(tmp_path):
 
 
 def test_a_file_changed_after_it_was_checked_is_said_plainly(tmp_path):
-    stage = SignalStage(tmp_path / "s.nc", SPEC)
-    stage.put(_records(1, 2, 30))
+    SignalStage(tmp_path / "s.nc", SPEC).put(_records(1, 2, 30))
+    stage = SignalStage(tmp_path / "s.nc", SPEC)  # a resumed study's: its cases are in the files alone
     assert stage.has("case1-0")
     (path,) = (tmp_path / "s.signals.d").glob("*.npz")
     path.write_bytes(path.read_bytes()[:-50])

@@ -27,6 +27,11 @@ if TYPE_CHECKING:
     from .signals import SignalSpec
 
 
+#: the signals of the cases staged in this run that are also kept in memory, for the store [bytes]; past it they
+#: are read back from their files
+KEPT_BYTES = 512 << 20
+
+
 def _digest(arrays: dict[str, NDArray]) -> str:
     h = hashlib.sha256()
     for name in sorted(arrays):
@@ -49,12 +54,15 @@ class SignalStage:
         self._settings = json.dumps(spec.to_dict(), sort_keys=True)
         self._index: dict[str, tuple[Path, int]] | None = None
         self._shapes: dict[str, dict[str, tuple[int, int]]] = {}
+        self._kept: dict[str, dict[str, NDArray]] = {}  # this run's cases, while they fit in KEPT_BYTES
+        self._kept_bytes = 0
 
     def put(self, records: list[tuple[str, dict[str, NDArray]]]) -> None:
         """Keep the signals of a batch of cases ``(case key, {variable: values[channel, sample]})``, in one file."""
         keys = [k for k, _ in records]
         if not keys:
             return
+        self._indexed()  # the files there before this one, once (a new study's folder is empty)
         shapes = np.array([[records[i][1][v].shape for v in self.variables] for i in range(len(keys))], dtype=np.int64)
         arrays: dict[str, NDArray] = {"keys": np.array(keys), "settings": np.array(self._settings), "shapes": shapes}
         for v in self.variables:
@@ -65,8 +73,12 @@ class SignalStage:
         tmp = final.with_name(f".{final.stem}.{os.getpid()}.tmp.npz")
         np.savez(tmp, digest=np.array(_digest(arrays)), **arrays)  # type: ignore[arg-type]
         os.replace(tmp, final)
-        if self._index is not None:
-            self._add(final, keys, shapes)
+        self._add(final, keys, shapes)
+        size = sum(arrays[v].nbytes for v in self.variables)
+        if self._kept_bytes + size <= KEPT_BYTES:  # read back from memory, not from the file, for the store
+            self._kept_bytes += size
+            for k, case in records:
+                self._kept[k] = {v: np.asarray(case[v], dtype=np.float32) for v in self.variables}
 
     def has(self, case_key: str) -> bool:
         """Whether the case's signals are kept, in a file that checks."""
@@ -78,12 +90,16 @@ class SignalStage:
         return self._shapes[case_key]
 
     def read(self, case_keys: list[str]) -> Iterator[tuple[str, dict[str, NDArray]]]:
-        """The kept signals of ``case_keys``, each file read once; a file that changed since it was checked is
-        an EnvironmentFault (something else writes there)."""
+        """The kept signals of ``case_keys``: those staged by this stage from memory (up to :data:`KEPT_BYTES`),
+        the others from their files, each read once; a file that changed since it was checked is an
+        EnvironmentFault (something else writes there)."""
         index = self._indexed()
         files: dict[Path, list[str]] = {}
         for k in case_keys:
-            files.setdefault(index[k][0], []).append(k)
+            if k in self._kept:
+                yield k, self._kept[k]
+            else:
+                files.setdefault(index[k][0], []).append(k)
         for path, wanted in files.items():
             cases = self._load(path)
             if cases is None:

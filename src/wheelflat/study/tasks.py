@@ -152,7 +152,8 @@ def compute(
         )  # fmt: skip
         with progress_bar(quiet) as bar:
             task = bar.add_task("sweep", total=total, completed=reused)
-            loading = import_in_background(ASSEMBLY_MODULES)  # the workers are forked by now
+            # the workers are forked by now; a signal study writes its store with zarr
+            loading = import_in_background(ASSEMBLY_MODULES + ("zarr",) * (stage is not None))
             try:
                 for fut in as_completed(futures):
                     records = fut.result()

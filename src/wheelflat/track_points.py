@@ -22,9 +22,11 @@ steps (a signal's rate) cost that much less. :func:`reference_histories` convolv
 check of the split.
 
 Cost: the kernels of one (track, speed, dt, memory) take about 1.7 s a quantity to make and split, kept in
-memory and in the disk cache (:func:`split_table`); a run's points then cost about 6 ms each quantity and point
-at every step of a two-revolution run at 120 km/h, and about 8 ms each quantity for all points together (the
-tail shapes' convolutions and the static loads' shape) (``python benchmarks/bench_points.py``).
+memory and in the disk cache (:func:`split_table`); a run's points then cost about 3.5 ms each quantity and point
+at every step of a two-revolution run at 120 km/h, and about 2.5 ms each quantity for all points together (the
+force's spectrum and the tail shapes' convolutions) (``python benchmarks/bench_points.py``). A pair of points a
+whole number of grid spacings apart, read as their difference (:func:`point_differences`, a crib's gauges),
+costs about what one point does.
 """
 
 from __future__ import annotations

@@ -320,6 +320,13 @@ def run(
         ),
     ] = None,
     wild_cribs: WildCribsOption = 4,
+    signal_rate: Annotated[
+        float | None,
+        typer.Option(
+            help="The sensors' sampling rate [Hz] (--axlebox-cutoff, --rail-cutoff, --wild): the solver's divided "
+            "by a whole number; default the solver's. Their largest readings are the samples'; in --out, on t_signal."
+        ),
+    ] = None,
     force: Annotated[bool, typer.Option("--force", help="Replace existing run files in --out.")] = False,
 ) -> None:
     """Simulate one run and print its metrics."""
@@ -342,6 +349,8 @@ def run(
         raise UserError("--rail-cutoff is the cut-off of accelerometers at the --at points: give --at too")
     if sleepers and points is None:
         raise UserError("--sleepers reads the sleepers and the ballast at the --at points: give --at too")
+    if signal_rate is not None and axlebox_cutoff is None and rail_cutoff is None and wild is None:
+        raise UserError("--signal-rate is the sensors' sampling rate: give --axlebox-cutoff, --rail-cutoff or --wild")
     if out is not None and not force:
         names = ["run.nc", "run.json"] + ["run.csv"] * csv + ["run.png", "flat.png"] * plot
         existing = [n for n in names if (out / n).exists()]
@@ -379,7 +388,7 @@ def run(
     settings = params.settings(revolutions=revolutions, dt=dt)
     from .instruments import check_instruments
 
-    check_instruments(case, settings, points, rail_cutoff, wild, wild_cribs, axlebox_cutoff)  # before the run
+    check_instruments(case, settings, points, rail_cutoff, wild, wild_cribs, axlebox_cutoff, signal_rate)  # first
     if solver in ("fast", "reference"):  # simulate_scenario() refuses another in its own words
         _say_if_long(case, settings, solver=solver, metrics_only=metrics_only)
     res = simulate_scenario(case, settings, solver=solver, metrics_only=metrics_only)
@@ -388,7 +397,7 @@ def run(
         from .instruments import read_instruments
 
         readings = read_instruments(res, points, rail_cutoff, wild, wild_cribs, axlebox_cutoff,
-                                    with_dataset=out is not None, sleepers=sleepers)  # fmt: skip
+                                    with_dataset=out is not None, sleepers=sleepers, rate_hz=signal_rate)  # fmt: skip
     files: list[str] = []
     if out is not None:
         extra = None if readings is None else readings.dataset

@@ -29,12 +29,16 @@ class Readings:
     axlebox: list[float] | None = None
     rail_cutoff: float | None = None
     axlebox_cutoff: float | None = None
+    rate_hz: float | None = None
     dataset: Any = None
 
     def to_json(self) -> dict[str, Any]:
         """The keys ``run --json`` gains: ``points``, ``wild``, ``axlebox_acceleration_max_m_s2`` and
-        ``axlebox_cutoff_hz`` (each wheel's in :meth:`wheel_json`)."""
+        ``axlebox_cutoff_hz`` (each wheel's in :meth:`wheel_json`), and with a sensor the rate it samples at,
+        ``signal_rate_hz`` [Hz]."""
         doc: dict[str, Any] = {}
+        if self.rate_hz is not None and (self.wild is not None or self.axlebox is not None or self.rail_cutoff):
+            doc["signal_rate_hz"] = self.rate_hz
         if self.at is not None:
             doc["points"] = self.points
         if self.wild is not None:
@@ -108,14 +112,16 @@ def check_instruments(
     cribs beyond the stretch of track the wheels run over in the window. ``names``: the options' names for the
     messages, where they are not the run command's (``--at``, ``--rail-cutoff``, ``--wild``,
     ``--axlebox-cutoff``)."""
-    from .sensors import GAUGE_SPACING, check_cribs, check_filter
+    from .sensors import GAUGE_SPACING, check_cribs, check_filter, sampling
     from .track_points import check_points, covered
 
-    name = {"at": "--at", "rail_cutoff": "--rail-cutoff", "wild": "--wild", "axlebox_cutoff": "--axlebox-cutoff"}
+    name = {"at": "--at", "rail_cutoff": "--rail-cutoff", "wild": "--wild", "axlebox_cutoff": "--axlebox-cutoff",
+            "rate_hz": "--signal-rate"}  # fmt: skip
     name |= names or {}
+    sampling(settings.dt, rate_hz, name["rate_hz"])
     for cutoff, key in ((axlebox_cutoff, "axlebox_cutoff"), (rail_cutoff, "rail_cutoff")):
         if cutoff is not None:
-            check_filter(settings.dt, cutoff, 4, rate_hz, name[key])
+            check_filter(settings.dt, cutoff, 4, rate_hz, name[key], name["rate_hz"])
     if at is not None:
         check_points(at, case, settings, name["at"])
     if wild is not None:
@@ -133,46 +139,59 @@ def check_instruments(
 def read_instruments(
     result: Result, at: list[float] | None = None, rail_cutoff: float | None = None, wild: float | None = None,
     wild_cribs: int = 4, axlebox_cutoff: float | None = None, with_dataset: bool = False, sleepers: bool = False,
+    rate_hz: float | None = None,
 ) -> Readings:  # fmt: skip
     """Every instrument asked for, read once from ``result`` (its series); with ``with_dataset`` their
-    histories as variables with units: the points' (:func:`wheelflat.track_points.readings_dataset`, and
-    ``rail_acceleration``) on ``(x, t)``, ``axlebox_acceleration`` on the run's time and the detector's
-    ``wild_reading`` on ``(crib, t)``. With ``sleepers`` the points also read the sleeper's displacement and
-    the ballast's load (:data:`wheelflat.track_points.SLEEPER_QUANTITIES`)."""
-    from .sensors import axlebox_acceleration, rail_acceleration, wild_readings
+    histories as variables with units: the points' (:func:`wheelflat.track_points.readings_dataset`) on ``(x,
+    t)``, and the sensors' (``rail_acceleration`` on ``(x, ts)``, ``axlebox_acceleration`` on ``ts`` and the
+    detector's ``wild_reading`` on ``(crib, ts)``), ``ts`` the run's time ``t`` or, with ``rate_hz`` [Hz] (the
+    solver's divided by a whole number), ``t_signal``, the times at which the sensors sample: their largest
+    readings and the detector's estimates are then those of the samples, as instruments sampling at that rate
+    read them. With ``sleepers`` the points also read the sleeper's displacement and the ballast's load
+    (:data:`wheelflat.track_points.SLEEPER_QUANTITIES`)."""
+    from .sensors import axlebox_acceleration, rail_acceleration, sampling, wild_readings
     from .sensors import wild as wild_detector
     from .track_points import POINT_QUANTITIES, SLEEPER_QUANTITIES, point_histories, point_metrics, readings_dataset
 
-    r = Readings(at=at, rail_cutoff=rail_cutoff, axlebox_cutoff=axlebox_cutoff)
+    every = sampling(result.settings.dt, rate_hz, "--signal-rate")
+    rate = float(rate_hz) if rate_hz is not None else 1 / result.settings.dt
+    r = Readings(at=at, rail_cutoff=rail_cutoff, axlebox_cutoff=axlebox_cutoff, rate_hz=rate)
+    ts = "t" if every == 1 else "t_signal"
     parts = []
+    if every > 1 and with_dataset:
+        import xarray as xr
+
+        sampled = np.asarray(result.series["t"])[::every]
+        meaning = f"time of the sensors' samples ({rate:g} Hz)"
+        parts.append(xr.Dataset(coords={"t_signal": ("t_signal", sampled, {"long_name": meaning, "units": "s"})}))
     if at is not None:
         histories = point_histories(result, at, POINT_QUANTITIES + (SLEEPER_QUANTITIES if sleepers else ()))
         r.points = point_metrics(result, at, histories)
         if with_dataset:
             parts.append(readings_dataset(result, at, histories))
         if rail_cutoff is not None:
-            _, a = rail_acceleration(result, at, rail_cutoff)
+            _, a = rail_acceleration(result, at, rail_cutoff, rate_hz=rate_hz)
             for m, row in zip(r.points, a, strict=True):
                 m["rail_acceleration_max_m_s2"] = float(np.abs(row).max())
             if with_dataset:
                 meaning = (
                     f"rail acceleration at the point, an accelerometer cut off at {rail_cutoff:g} Hz (down positive)"
                 )
-                parts.append(_variable("rail_acceleration", ("x", "t"), a, meaning, "m s-2"))
+                parts.append(_variable("rail_acceleration", ("x", ts), a, meaning, "m s-2"))
     if wild is not None:
-        readings = wild_readings(result, wild, wild_cribs)
-        r.wild = wild_detector(result, wild, wild_cribs, readings=readings)
+        readings = wild_readings(result, wild, wild_cribs, every=every)
+        r.wild = wild_detector(result, wild, wild_cribs, readings=readings, every=every)
         if with_dataset:
             import xarray as xr
 
             meaning = "wheel-impact-load detector: each crib's calibrated shear difference (a wheel's force there)"
             crib = xr.Variable("crib", readings[0], {"long_name": "crib centre", "units": "m"})
-            parts.append(_variable("wild_reading", ("crib", "t"), readings[2], meaning, "N").assign_coords(crib=crib))
+            parts.append(_variable("wild_reading", ("crib", ts), readings[2], meaning, "N").assign_coords(crib=crib))
     if axlebox_cutoff is not None:
-        _, a = axlebox_acceleration(result, axlebox_cutoff)
+        _, a = axlebox_acceleration(result, axlebox_cutoff, rate_hz=rate_hz)
         r.axlebox = [float(np.abs(row).max()) for row in a]
         if with_dataset:
-            dims = ("t",) if result.wagon.wheels == 1 else ("wheel", "t")
+            dims = (ts,) if result.wagon.wheels == 1 else ("wheel", ts)
             values = a[0] if result.wagon.wheels == 1 else a
             meaning = f"axlebox acceleration, an accelerometer cut off at {axlebox_cutoff:g} Hz (down positive)"
             parts.append(_variable("axlebox_acceleration", dims, values, meaning, "m s-2"))

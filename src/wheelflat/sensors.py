@@ -31,32 +31,35 @@ if TYPE_CHECKING:
     from .results import Result
 
 
-def sampling(dt: float, rate_hz: float | None) -> int:
+def sampling(dt: float, rate_hz: float | None, name: str = "rate_hz") -> int:
     """Every how many of the solver's steps [s] a signal sampled at ``rate_hz`` [Hz] takes one (1: the solver's
-    own rate); refused unless the rate is the solver's divided by a whole number."""
+    own rate); refused unless the rate is the solver's divided by a whole number (``name``: the rate's, for the
+    message)."""
     solver_rate = 1.0 / dt
     if rate_hz is None:
         return 1
     if not (np.isfinite(rate_hz) and 0 < rate_hz <= solver_rate * (1 + 1e-9)):
         raise ParameterError(
-            f"rate_hz = {rate_hz!r} Hz: a sampling rate above 0 and at most the solver's, {solver_rate:g} Hz"
+            f"{name} = {rate_hz!r} Hz: a sampling rate above 0 and at most the solver's, {solver_rate:g} Hz"
         )
     every = round(solver_rate / rate_hz)
     if abs(solver_rate / every - rate_hz) > 1e-9 * rate_hz:
         raise ParameterError(
-            f"rate_hz = {rate_hz:g} Hz is not the solver's {solver_rate:g} Hz divided by a whole number: take "
+            f"{name} = {rate_hz:g} Hz is not the solver's {solver_rate:g} Hz divided by a whole number: take "
             f"{solver_rate / every:g} or {solver_rate / (every + 1):g} Hz"
         )
     return every
 
 
 def check_filter(
-    dt: float, cutoff_hz: float, order: int = 4, rate_hz: float | None = None, name: str = "cutoff_hz"
-) -> int:
+    dt: float, cutoff_hz: float, order: int = 4, rate_hz: float | None = None, name: str = "cutoff_hz",
+    rate_name: str = "rate_hz",
+) -> int:  # fmt: skip
     """Refuse (one line) a filter that :func:`band_limited` could not apply at the solver's step ``dt`` [s]: an
-    order outside 1-10, a rate not a whole fraction of the solver's, a cut-off ``name`` [Hz] not below the
-    sampled signal's Nyquist frequency. Returns every how many steps the output takes one (:func:`sampling`)."""
-    every = sampling(dt, rate_hz)
+    order outside 1-10, a rate ``rate_name`` not a whole fraction of the solver's, a cut-off ``name`` [Hz] not
+    below the sampled signal's Nyquist frequency. Returns every how many steps the output takes one
+    (:func:`sampling`)."""
+    every = sampling(dt, rate_hz, rate_name)
     nyquist = 0.5 / (dt * every)
     if isinstance(order, bool) or not isinstance(order, int) or not 1 <= order <= 10:
         raise ParameterError(f"order = {order!r}: a filter order is a whole number from 1 to 10")
@@ -139,7 +142,7 @@ class WildReading:
 
 def wild(
     result: Result, first_crib: float, cribs: int = 4, gauge_spacing: float = GAUGE_SPACING,
-    readings: tuple[list[float], float, NDArray] | None = None,
+    readings: tuple[list[float], float, NDArray] | None = None, every: int = 1,
 ) -> WildReading:  # fmt: skip
     """A wheel-impact-load detector of ``cribs`` instrumented cribs, one each sleeper spacing from ``first_crib``
     [m] (track positions, :mod:`wheelflat.track_points`), read as such detectors read (the differential-shear
@@ -152,8 +155,9 @@ def wild(
     either bridge: ``2 / (1 + e^(-b) cos b)``, ``b = beta g``, on the model's beam at rest (Hetenyi), since its
     support is smeared along the rail, between the bridges too, and carries a share of the load there; a real
     crib has none, and a real detector is calibrated the same way with a known load. Its largest reading in
-    that window is the crib's estimate of the wheel's force. ``readings``: :func:`wild_readings`' for the same
-    detector, where they are made already.
+    that window is the crib's estimate of the wheel's force: with ``every`` > 1 of its readings at every
+    ``every``-th step (a detector sampling at that rate), the contact force's still of every step.
+    ``readings``: :func:`wild_readings`' for the same detector (and ``every``), where they are made already.
 
     References: the differential-shear-strain concept and its bridges on the rail's neutral axis at each end
     of a crib, Transportation Research Record (2023), doi:10.1177/03611981231196151; Boise State University,
@@ -162,7 +166,7 @@ def wild(
     """
     from .track_points import wheel_tracks
 
-    centres, calibration, crib_readings = readings or wild_readings(result, first_crib, cribs, gauge_spacing)
+    centres, calibration, crib_readings = readings or wild_readings(result, first_crib, cribs, gauge_spacing, every)
     half = 0.5 * gauge_spacing
     xw = wheel_tracks(result)
     Q = np.atleast_2d(result.series["Q"])
@@ -171,9 +175,10 @@ def wild(
         est, con = [], []
         for c, x in enumerate(centres):
             inside = np.abs(xw[w] - x) <= half
-            if not inside.any():
+            sampled = inside[::every]
+            if not sampled.any():
                 raise ParameterError(f"wheel {w + 1} does not cross the crib at {x:g} m within the run's window")
-            est.append(float(crib_readings[c][inside].max()))
+            est.append(float(crib_readings[c][sampled].max()))
             con.append(float(Q[w][inside].max()))
         estimate.append(est)
         contact.append(con)

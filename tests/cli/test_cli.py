@@ -372,6 +372,43 @@ def test_run_wild_gives_the_detectors_estimates(capsys):
     assert len(err) == 1 and "--wild = 1.5 m: the detector's 4 cribs span 1.350 to 3.450 m" in err[0]
 
 
+def test_run_sensors_sample_at_the_signal_rate(tmp_path, capsys):
+    # `run --signal-rate 25000`: the sensors (axlebox, rail accelerometers, the wayside detector) sample every 4th
+    # of the solver's 100 kHz steps; run.nc carries them on t_signal, the points' track readings stay on t; their
+    # largest readings and the detector's estimates are the samples' (sensors.* at rate_hz, every=4), and
+    # signal_rate_hz says the rate
+    import xarray as xr
+
+    import wheelflat
+    from wheelflat.sensors import axlebox_acceleration, rail_acceleration, wild, wild_readings
+
+    args = ["run", "--revolutions", "1", "--at", "0,1", "--rail-cutoff", "3000", "--axlebox-cutoff", "2000",
+            "--wild", "-0.6", "--signal-rate", "25000", "--out", str(tmp_path), "--json"]  # fmt: skip
+    assert main(args) == 0
+    doc = json.loads(capsys.readouterr().out)
+    r = wheelflat.simulate(revolutions=1.0)
+    axlebox = axlebox_acceleration(r, 2000.0, rate_hz=25e3)[1]
+    rail = rail_acceleration(r, [0.0, 1.0], 3000.0, rate_hz=25e3)[1]
+    detector = wild(r, -0.6, 4, readings=wild_readings(r, -0.6, 4, every=4), every=4)
+    assert doc["signal_rate_hz"] == 25e3
+    assert doc["axlebox_acceleration_max_m_s2"] == pytest.approx(np.abs(axlebox).max(), rel=1e-12)
+    assert [p["rail_acceleration_max_m_s2"] for p in doc["points"]] == pytest.approx(np.abs(rail).max(axis=1))
+    assert doc["wild"]["wheels"][0]["peak_N"] == pytest.approx(detector.peak[0], rel=1e-12)
+    with xr.open_dataset(tmp_path / "run.nc") as ds:
+        assert ds["axlebox_acceleration"].dims == ("t_signal",) and ds["wild_reading"].dims == ("crib", "t_signal")
+        assert ds["rail_acceleration"].dims == ("x", "t_signal") and ds["rail_bending_moment"].dims == ("x", "t")
+        np.testing.assert_array_equal(ds["t_signal"].values, ds["t"].values[::4])
+        np.testing.assert_allclose(ds["axlebox_acceleration"].values, axlebox[0], rtol=1e-12, atol=0)
+    for extra, needle in (
+        (["--axlebox-cutoff", "2000", "--signal-rate", "30000"], "--signal-rate = 30000 Hz is not the solver's"),
+        (["--axlebox-cutoff", "2000", "--signal-rate", "2500"], "--axlebox-cutoff = 2000 Hz is not below the Nyquist"),
+        (["--signal-rate", "25000"], "--signal-rate is the sensors' sampling rate: give --axlebox-cutoff"),
+    ):
+        assert main(["run", "--revolutions", "1", *extra]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and needle in err[0], err
+
+
 def test_run_instruments_are_written_with_the_run(tmp_path, capsys):
     # issue 16: with --out, the points' and the sensors' histories are variables of run.nc on the run's time axis
     # (x for the points), with units; --plot adds points.png and track.png

@@ -117,7 +117,7 @@ class SignalSpec:
         from ..instruments import check_instruments
         from ..sensors import sampling
 
-        sampling(settings.dt, self.rate_hz)
+        sampling(settings.dt, self.rate_hz, "--signal-rate")
         rail = "rail_acceleration" in self.names
         check_instruments(
             scenario, settings, list(self.rail_points) if self.rail_points is not None else None,

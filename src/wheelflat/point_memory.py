@@ -191,19 +191,10 @@ def side_readings(
                     u1 += bj * x2[j]
                     v0 += aj * x3[j]
                     v1 += bj * x3[j]
-                for r in range(tails.shape[0]):
-                    s0 += ca[r] * tails[r, k]
-                    s1 += cb[r] * tails[r, k]
-                    t0 += ca[r] * tails[r, k + 1]
-                    t1 += cb[r] * tails[r, k + 1]
-                    u0 += ca[r] * tails[r, k + 2]
-                    u1 += cb[r] * tails[r, k + 2]
-                    v0 += ca[r] * tails[r, k + 3]
-                    v1 += cb[r] * tails[r, k + 3]
-                out[p, k] += (1.0 - f) * s0 + f * s1
-                out[p, k + 1] += (1.0 - f1) * t0 + f1 * t1
-                out[p, k + 2] += (1.0 - f2) * u0 + f2 * u1
-                out[p, k + 3] += (1.0 - f3) * v0 + f3 * v1
+                _add_reading(out, p, k, f, s0, s1, ca, cb, tails)
+                _add_reading(out, p, k + 1, f1, t0, t1, ca, cb, tails)
+                _add_reading(out, p, k + 2, f2, u0, u1, ca, cb, tails)
+                _add_reading(out, p, k + 3, f3, v0, v1, ca, cb, tails)
                 k += 4
                 continue
             if group >= 2:
@@ -216,13 +207,8 @@ def side_readings(
                     s1 += b[j] * x0[j]
                     t0 += a[j] * x1[j]
                     t1 += b[j] * x1[j]
-                for r in range(tails.shape[0]):
-                    s0 += ca[r] * tails[r, k]
-                    s1 += cb[r] * tails[r, k]
-                    t0 += ca[r] * tails[r, k + 1]
-                    t1 += cb[r] * tails[r, k + 1]
-                out[p, k] += (1.0 - f) * s0 + f * s1
-                out[p, k + 1] += (1.0 - f1) * t0 + f1 * t1
+                _add_reading(out, p, k, f, s0, s1, ca, cb, tails)
+                _add_reading(out, p, k + 1, f1, t0, t1, ca, cb, tails)
                 k += 2
                 continue
             length = min(n_near, i + 1)
@@ -231,11 +217,21 @@ def side_readings(
             for j in range(length):
                 s0 += a[j] * x0[j]
                 s1 += b[j] * x0[j]
-            for r in range(tails.shape[0]):
-                s0 += ca[r] * tails[r, k]
-                s1 += cb[r] * tails[r, k]
-            out[p, k] += (1.0 - f) * s0 + f * s1
+            _add_reading(out, p, k, f, s0, s1, ca, cb, tails)
             k += 1
+
+
+@njit(cache=True, fastmath=True, inline="always")
+def _add_reading(
+    out: NDArray, p: int, k: int, f: float, s0: float, s1: float, ca: NDArray, cb: NDArray, tails: NDArray
+) -> None:
+    """Add to ``out[p, k]`` the reading whose two rows' near sums are ``s0`` and ``s1``: their tail terms
+    (coefficients ``ca``, ``cb`` times the shapes' convolutions at reading k) added, interpolated ``f`` of the
+    way from the first row to the second."""
+    for r in range(tails.shape[0]):
+        s0 += ca[r] * tails[r, k]
+        s1 += cb[r] * tails[r, k]
+    out[p, k] += (1.0 - f) * s0 + f * s1
 
 
 def folded_convolutions(spectrum: NDArray, weight_spectra: NDArray, count: int, every: int) -> NDArray:

@@ -28,11 +28,10 @@ def steady_rows(track: Track, speed: float, offsets: NDArray, quantity: str, loa
     each row the distances one point passes (any distances are read right; evenly stepped ones fast): what
     :func:`wheelflat.track_response.steady_response` gives, in the unit of :data:`wheelflat.track.RESPONSES`
     times N."""
-    from .params import ParameterError
+    from .track import check_offsets
 
     d = np.ascontiguousarray(np.atleast_2d(np.asarray(offsets, dtype=float)))
-    if quantity == "shear" and np.any(d == 0.0):
-        raise ParameterError("the rail's shear force jumps by the load under it: read it at an offset other than 0 m")
+    check_offsets(d, quantity)
     out = np.empty(d.shape)
     _residue_rows(*_poles(track, float(speed), quantity), d, load, out)
     return out.reshape(np.shape(offsets))

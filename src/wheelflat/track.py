@@ -117,13 +117,18 @@ def moving_frame_response(
     quantity : a key of :data:`RESPONSES`
     """
     offsets = np.atleast_1d(np.asarray(offset, dtype=float)).ravel()
-    if quantity == "shear" and np.any(offsets == 0.0):
-        raise ParameterError("the rail's shear force jumps by the load under it: read it at an offset other than 0 m")
+    check_offsets(offsets, quantity)
     om = np.asarray(omega, dtype=float)
     roots, terms = moving_frame_poles(track, speed, om, quantity)
     return np.stack([residue_sum(roots[j], terms[j], offsets) for j in range(roots.shape[0])]).reshape(
         om.shape + np.shape(offset)
     )
+
+
+def check_offsets(offsets: NDArray, quantity: str) -> None:
+    """Refuse (one line) the shear at an offset of 0 m, under the load, where it jumps by the load."""
+    if quantity == "shear" and np.any(offsets == 0.0):
+        raise ParameterError("the rail's shear force jumps by the load under it: read it at an offset other than 0 m")
 
 
 def moving_frame_poles(

@@ -245,8 +245,6 @@ def point_histories(
     through the kernels of :func:`split_table` (within :attr:`wheelflat.point_memory.SplitKernels.bound` times
     the largest force of :func:`reference_histories`, which convolves the whole kernels): a reading costs the
     near span's lags, so readings at every ``every``-th step cost that much less."""
-    if not (isinstance(every, int | np.integer) and every >= 1):
-        raise ParameterError(f"every = {every!r}: readings are taken every whole number of steps, 1 or more")
     return _histories(result, at, quantities, every, 0)
 
 
@@ -259,8 +257,6 @@ def point_differences(result: Result, at: ArrayLike, apart: float, quantity: str
     same sums in another order, for half the cost."""
     x0 = np.atleast_1d(np.asarray(at, dtype=float))
     rows = apart / SPACING
-    if not (isinstance(every, int | np.integer) and every >= 1):
-        raise ParameterError(f"every = {every!r}: readings are taken every whole number of steps, 1 or more")
     if not (np.isfinite(apart) and apart > 0):
         raise ParameterError(f"apart = {apart!r} m: the second point of a pair is further on, more than 0 m")
     if abs(rows - round(rows)) > 1e-9 or not 1 <= round(rows) <= int(round(REACH / SPACING)) - 1:
@@ -276,6 +272,8 @@ def _histories(result: Result, at: ArrayLike, quantities: Sequence[str], every: 
     from .point_memory import folded_convolutions, side_readings
     from .point_static import steady_rows
 
+    if not (isinstance(every, int | np.integer) and every >= 1):
+        raise ParameterError(f"every = {every!r}: readings are taken every whole number of steps, 1 or more")
     x0, dQ, settings, spectra = _reading_inputs(result, at, every)
     steps = np.arange(0, dQ.shape[1], every)
     xw = wheel_tracks(result)[:, steps]

@@ -63,22 +63,22 @@ class SignalStage:
         if not keys:
             return
         self._indexed()  # the files there before this one, once (a new study's folder is empty)
-        shapes = np.array([[records[i][1][v].shape for v in self.variables] for i in range(len(keys))], dtype=np.int64)
-        arrays: dict[str, NDArray] = {"keys": np.array(keys), "settings": np.array(self._settings), "shapes": shapes}
+        cases = [{v: np.asarray(a[v], dtype=np.float32) for v in self.variables} for _, a in records]
+        arrays: dict[str, NDArray] = {"keys": np.array(keys), "settings": np.array(self._settings),
+                                      "shapes": self._shapes_of(cases)}  # fmt: skip
         for v in self.variables:
-            arrays[v] = np.concatenate([np.asarray(a[v], dtype=np.float32).ravel() for _, a in records])
+            arrays[v] = np.concatenate([case[v].ravel() for case in cases])
         name = hashlib.sha256(json.dumps([keys, self._settings]).encode()).hexdigest()[:32]
         self.dir.mkdir(parents=True, exist_ok=True)
         final = self.dir / f"{name}.npz"
         tmp = final.with_name(f".{final.stem}.{os.getpid()}.tmp.npz")
         np.savez(tmp, digest=np.array(_digest(arrays)), **arrays)  # type: ignore[arg-type]
         os.replace(tmp, final)
-        self._add(final, keys, shapes)
+        self._add(final, keys, arrays["shapes"])
         size = sum(arrays[v].nbytes for v in self.variables)
         if self._kept_bytes + size <= KEPT_BYTES:  # read back from memory, not from the file, for the store
             self._kept_bytes += size
-            for k, case in records:
-                self._kept[k] = {v: np.asarray(case[v], dtype=np.float32) for v in self.variables}
+            self._kept.update(zip(keys, cases, strict=True))
 
     def has(self, case_key: str) -> bool:
         """Whether the case's signals are kept, in a file that checks."""
@@ -114,18 +114,20 @@ class SignalStage:
             for path in sorted(self.dir.glob("*.npz")) if self.dir.is_dir() else []:
                 cases = self._load(path)
                 if cases is not None:
-                    self._add(path, [k for k, _ in cases], None, [a for _, a in cases])
+                    self._add(path, [k for k, _ in cases], self._shapes_of([a for _, a in cases]))
         return self._index
 
-    def _add(self, path: Path, keys: list[str], shapes: NDArray | None, arrays: list | None = None) -> None:
+    def _shapes_of(self, cases: list[dict[str, NDArray]]) -> NDArray:
+        """``shapes[case, variable] = (channels, samples)``, the variables in :attr:`variables`' order."""
+        return np.array([[case[v].shape for v in self.variables] for case in cases], dtype=np.int64)
+
+    def _add(self, path: Path, keys: list[str], shapes: NDArray) -> None:
+        """Index the cases ``keys`` of the file ``path`` with their shapes (:meth:`_shapes_of`)."""
         assert self._index is not None
         for i, k in enumerate(keys):
             self._index.setdefault(k, (path, i))
-            if shapes is not None:
-                pairs = zip(self.variables, shapes[i], strict=True)
-                self._shapes.setdefault(k, {v: (int(s[0]), int(s[1])) for v, s in pairs})
-            elif arrays is not None:
-                self._shapes.setdefault(k, {v: a.shape for v, a in arrays[i].items()})
+            pairs = zip(self.variables, shapes[i], strict=True)
+            self._shapes.setdefault(k, {v: (int(s[0]), int(s[1])) for v, s in pairs})
 
     def _load(self, path: Path) -> list[tuple[str, dict[str, NDArray]]] | None:
         """A file's cases, or None where it is not whole and ours (counted in ``bad``) or holds other signal

@@ -11,7 +11,7 @@ import os
 import signal
 import sys
 
-from ._signals import INTERRUPTED
+from ._signals import INTERRUPTED, from_ctrl_c
 
 
 def _die_by_sigint() -> None:
@@ -56,7 +56,9 @@ def program() -> None:
     signal.signal(signal.SIGTERM, lambda signum, frame: os.kill(os.getpid(), signal.SIGINT))
     try:
         from .cli import main
-    except KeyboardInterrupt:
+    except BaseException as e:  # Ctrl-C while the command line loads, bare or wrapped (_signals.from_ctrl_c)
+        if not from_ctrl_c(e):
+            raise
         print("interrupted", file=sys.stderr)
         _die_by_sigint()
     code = main(program=True)

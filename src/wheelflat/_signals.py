@@ -12,6 +12,21 @@ from typing import Any
 INTERRUPTED = 130  # what the command line returns after Ctrl-C (128 + SIGINT, the shell's number for it)
 
 
+def from_ctrl_c(e: BaseException) -> bool:
+    """Whether Ctrl-C is what raised ``e``: a KeyboardInterrupt that Python wrapped on its way out, as Python 3.11
+    does when it lands while a module being imported makes a class ("Error calling __set_name__ ...", a
+    RuntimeError from it; seen once in 200 interrupted sweeps), or one that another error was raised in
+    handling."""
+    seen: set[int] = set()
+    cause: BaseException | None = e
+    while cause is not None and id(cause) not in seen:
+        if isinstance(cause, KeyboardInterrupt):
+            return True
+        seen.add(id(cause))
+        cause = cause.__cause__ or cause.__context__
+    return False
+
+
 @contextlib.contextmanager
 def _sigint_handler(handler: Callable[[int, Any], None]) -> Iterator[None]:
     """``handler`` answers Ctrl-C while the block runs. Only the main thread receives signals; elsewhere

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from . import __version__, presets
-from ._signals import INTERRUPTED
+from ._signals import INTERRUPTED, from_ctrl_c
 from .params import (
     FLAT_INPUTS,
     FLAT_SHAPES,
@@ -846,5 +846,8 @@ def main(argv: list[str] | None = None, *, program: bool = False) -> int:
             if message:
                 print(f"error: {message}", file=sys.stderr)
             return exit_code
+        if from_ctrl_c(e):
+            print(interrupted, file=sys.stderr)
+            return INTERRUPTED
         return _internal_error(e, debug)
     return 0

@@ -207,6 +207,35 @@ def test_internal_error_hides_traceback_unless_debug(monkeypatch, capsys):
     assert "Traceback" in capsys.readouterr().err
 
 
+def test_ctrl_c_wrapped_in_another_error_is_an_interrupt(monkeypatch, capsys):
+    """Python 3.11 wraps a KeyboardInterrupt that lands while an imported module makes a class in a RuntimeError
+    ("Error calling __set_name__"; a sweep interrupted at 20 % once said "internal error" so): the command
+    ends interrupted (130, one line), and an error that Ctrl-C did not cause is still an internal one."""
+    import wheelflat.solver
+    from wheelflat._signals import INTERRUPTED
+
+    def wrapped(*args, **kw):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as e:
+            raise RuntimeError("Error calling __set_name__ on 'Field' instance 'prefix'") from e
+
+    monkeypatch.setattr(wheelflat.solver, "solve_system", wrapped)
+    assert main(["run", "--solver", "reference"]) == INTERRUPTED
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("interrupted") and "internal error" not in err[0]
+
+    def unrelated(*args, **kw):
+        try:
+            raise ValueError("first")
+        except ValueError as e:
+            raise RuntimeError("boom") from e
+
+    monkeypatch.setattr(wheelflat.solver, "solve_system", unrelated)
+    assert main(["run", "--solver", "reference"]) == 1
+    assert "internal error: RuntimeError: boom" in capsys.readouterr().err
+
+
 def test_warnings_go_to_stderr_not_into_json():
     # a window without a complete passage of the flat warns (and says so in the metrics)
     proc = subprocess.run([sys.executable, "-m", "wheelflat", "run", "--json", "--revolutions", "0.4"],

@@ -83,20 +83,33 @@ class SplitKernels:
             kept[size] = np.fft.rfft(self.tails, size, axis=1)
         return np.asarray(kept[size])
 
-    def differences(self, rows: int, apart: int) -> tuple[NDArray, NDArray]:
+    def near_single(self) -> NDArray:
+        """The near weights in single precision (float32), for the readings of :func:`side_readings` made in it;
+        kept for the next runs."""
+        kept = self.__dict__.setdefault("_near_single", [])  # not a field: not compared, not stored
+        if not kept:
+            kept.append(self.near.astype(np.float32))  # 3.6 MB at the default dt
+        return np.asarray(kept[0])
+
+    def differences(self, rows: int, apart: int, single: bool = False) -> tuple[NDArray, NDArray]:
         """The near weights and tail coefficients of the differences of rows ``apart`` rows apart within each
         side's ``rows`` rows (``near[m] - near[m + apart]``, behind then ahead, ``rows - apart`` each): the
         kernels of a reading at one distance less the reading ``apart`` grid spacings further on, one reading
-        for two (:func:`wheelflat.track_points.point_differences`); kept for the next runs."""
+        for two (:func:`wheelflat.track_points.point_differences`); the near weights in float32 with ``single``
+        (the differences made in float64, then rounded); kept for the next runs."""
         kept = self.__dict__.setdefault("_differences", {})  # not a field: not compared, not stored
         if (rows, apart) not in kept:
-            kept.clear()  # one spacing at a time: 7 MB at the default dt
+            kept.clear()  # one spacing at a time: 7 MB at the default dt, 3.5 MB more in float32
             pairs = [(np.arange(f, f + rows - apart), np.arange(f + apart, f + rows)) for f in (0, rows)]
             kept[rows, apart] = tuple(
                 np.ascontiguousarray(np.vstack([a[lo] - a[hi] for lo, hi in pairs]))
                 for a in (self.near, self.coefficients)
             )
         near, coefficients = kept[rows, apart]
+        if single:
+            if (rows, apart, "single") not in kept:
+                kept[rows, apart, "single"] = (near.astype(np.float32), coefficients)
+            near = kept[rows, apart, "single"][0]
         return near, coefficients
 
     def __getstate__(self) -> dict[str, Any]:
@@ -149,10 +162,14 @@ def side_readings(
 
     Up to four readings of a point between the same rows, one after the other, are summed together: each weight
     is read once for them all, and their sums run side by side (the loop is limited by the loads and the
-    multiplications' latency, not their number: four at a time run about 1.7 times as fast as two)."""
+    multiplications' latency, not their number: four at a time run about 1.7 times as fast as two).
+
+    The near sums are made in the precision of ``near`` and ``reversed_force`` (both float64, or both float32:
+    twice the numbers to a vector, about twice as fast), the tail terms and ``out`` in float64."""
     n = reversed_force.size
     n_near = near.shape[1]
     readings = distances.shape[1]
+    zero = near[0, 0] - near[0, 0]  # 0 in the near weights' precision: the sums run in it
     for p in range(distances.shape[0]):
         k = 0
         while k < readings:
@@ -179,7 +196,7 @@ def side_readings(
                 x1 = reversed_force[n - 1 - steps[k + 1] : n - 1 - steps[k + 1] + n_near]
                 x2 = reversed_force[n - 1 - steps[k + 2] : n - 1 - steps[k + 2] + n_near]
                 x3 = reversed_force[n - 1 - steps[k + 3] : n - 1 - steps[k + 3] + n_near]
-                s0, s1, t0, t1, u0, u1, v0, v1 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+                s0, s1, t0, t1, u0, u1, v0, v1 = zero, zero, zero, zero, zero, zero, zero, zero
                 for j in range(n_near):
                     aj = a[j]
                     bj = b[j]
@@ -191,33 +208,33 @@ def side_readings(
                     u1 += bj * x2[j]
                     v0 += aj * x3[j]
                     v1 += bj * x3[j]
-                _add_reading(out, p, k, f, s0, s1, ca, cb, tails)
-                _add_reading(out, p, k + 1, f1, t0, t1, ca, cb, tails)
-                _add_reading(out, p, k + 2, f2, u0, u1, ca, cb, tails)
-                _add_reading(out, p, k + 3, f3, v0, v1, ca, cb, tails)
+                _add_reading(out, p, k, f, float(s0), float(s1), ca, cb, tails)
+                _add_reading(out, p, k + 1, f1, float(t0), float(t1), ca, cb, tails)
+                _add_reading(out, p, k + 2, f2, float(u0), float(u1), ca, cb, tails)
+                _add_reading(out, p, k + 3, f3, float(v0), float(v1), ca, cb, tails)
                 k += 4
                 continue
             if group >= 2:
                 f1 = _between(distances[p, k + 1], start, spacing, rows)[1]
                 x0 = reversed_force[n - 1 - i : n - 1 - i + n_near]
                 x1 = reversed_force[n - 1 - steps[k + 1] : n - 1 - steps[k + 1] + n_near]
-                s0, s1, t0, t1 = 0.0, 0.0, 0.0, 0.0
+                s0, s1, t0, t1 = zero, zero, zero, zero
                 for j in range(n_near):
                     s0 += a[j] * x0[j]
                     s1 += b[j] * x0[j]
                     t0 += a[j] * x1[j]
                     t1 += b[j] * x1[j]
-                _add_reading(out, p, k, f, s0, s1, ca, cb, tails)
-                _add_reading(out, p, k + 1, f1, t0, t1, ca, cb, tails)
+                _add_reading(out, p, k, f, float(s0), float(s1), ca, cb, tails)
+                _add_reading(out, p, k + 1, f1, float(t0), float(t1), ca, cb, tails)
                 k += 2
                 continue
             length = min(n_near, i + 1)
             x0 = reversed_force[n - 1 - i : n - 1 - i + length]
-            s0, s1 = 0.0, 0.0
+            s0, s1 = zero, zero
             for j in range(length):
                 s0 += a[j] * x0[j]
                 s1 += b[j] * x0[j]
-            _add_reading(out, p, k, f, s0, s1, ca, cb, tails)
+            _add_reading(out, p, k, f, float(s0), float(s1), ca, cb, tails)
             k += 1
 
 

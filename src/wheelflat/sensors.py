@@ -194,12 +194,14 @@ def check_cribs(cribs: int, name: str = "cribs") -> None:
 
 
 def wild_readings(
-    result: Result, first_crib: float, cribs: int = 4, gauge_spacing: float = GAUGE_SPACING, every: int = 1
-) -> tuple[list[float], float, NDArray]:
+    result: Result, first_crib: float, cribs: int = 4, gauge_spacing: float = GAUGE_SPACING, every: int = 1,
+    single: bool = False,
+) -> tuple[list[float], float, NDArray]:  # fmt: skip
     """What the cribs of :func:`wild`'s detector read through the run, at every ``every``-th step (every step by
     default): ``(centres [m], calibration [-], readings [N])``, ``readings[c, k]`` the calibrated difference of
     the shear forces at crib c's two bridges at step ``k * every``, ``calibration (S(x_c - g/2) - S(x_c +
-    g/2))``: a wheel's force while it is between them."""
+    g/2))``: a wheel's force while it is between them. ``single``: the readings' near sums in float32, for a
+    signal kept in it (:func:`wheelflat.track_points.point_differences`)."""
     from .track_points import point_differences
 
     check_cribs(cribs)
@@ -211,7 +213,7 @@ def wild_readings(
         )
     half = 0.5 * gauge_spacing
     centres = [round(first_crib + i * a, 12) for i in range(cribs)]  # without the round-off of the sum
-    difference = point_differences(result, [x - half for x in centres], gauge_spacing, "shear", every)
+    difference = point_differences(result, [x - half for x in centres], gauge_spacing, "shear", every, single)
     calibration = _calibration(result.track, float(gauge_spacing))
     return centres, calibration, calibration * difference
 

@@ -248,27 +248,34 @@ def point_histories(
     return _histories(result, at, quantities, every, 0)
 
 
-def point_differences(result: Result, at: ArrayLike, apart: float, quantity: str, every: int = 1) -> NDArray:
+def point_differences(
+    result: Result, at: ArrayLike, apart: float, quantity: str, every: int = 1, single: bool = False
+) -> NDArray:
     """The history of ``quantity`` at each track position of ``at`` less its history ``apart`` [m] further on:
     ``out[p, k] = h(x_p) - h(x_p + apart)`` at the steps ``k * every`` (:func:`point_histories`' readings), as a
     pair of gauges in a crib reads it (:func:`wheelflat.sensors.wild_readings`). Where ``apart`` is a whole
     number of the grid's spacings and both points are on one side of a wheel, the two readings are one, through
     the differences of the split kernels' rows (:meth:`wheelflat.point_memory.SplitKernels.differences`): the
-    same sums in another order, for half the cost."""
+    same sums in another order, for half the cost. ``single``: the near sums in float32 (:func:`_histories`)."""
     x0 = np.atleast_1d(np.asarray(at, dtype=float))
     rows = apart / SPACING
     if not (np.isfinite(apart) and apart > 0):
         raise ParameterError(f"apart = {apart!r} m: the second point of a pair is further on, more than 0 m")
     if abs(rows - round(rows)) > 1e-9 or not 1 <= round(rows) <= int(round(REACH / SPACING)) - 1:
-        h = point_histories(result, np.r_[x0, x0 + apart], (quantity,), every)[quantity]
+        h = _histories(result, np.r_[x0, x0 + apart], (quantity,), every, 0, single)[quantity]
         return np.asarray(h[: x0.size] - h[x0.size :])
     check_points(x0 + apart, result.scenario, result.settings)
-    return _histories(result, x0, (quantity,), every, int(round(rows)))[quantity]
+    return _histories(result, x0, (quantity,), every, int(round(rows)), single)[quantity]
 
 
-def _histories(result: Result, at: ArrayLike, quantities: Sequence[str], every: int, apart: int) -> dict[str, NDArray]:
+def _histories(
+    result: Result, at: ArrayLike, quantities: Sequence[str], every: int, apart: int, single: bool = False
+) -> dict[str, NDArray]:
     """:func:`point_histories` (``apart`` = 0), or with ``apart`` rows of the grid the differences of
-    :func:`point_differences`."""
+    :func:`point_differences`. ``single``: the near sums in float32, the force and the near weights rounded to
+    it (:func:`wheelflat.point_memory.side_readings`), for signals kept in float32 (a signal study's detector):
+    about twice as fast; the detector's shear differences within a few 1e-7 of their largest value
+    (tests/fast/test_point_readers.py; the rail's acceleration, with sharper kernels, within 4e-6)."""
     from .point_memory import folded_convolutions, side_readings
     from .point_static import steady_rows
 
@@ -278,7 +285,8 @@ def _histories(result: Result, at: ArrayLike, quantities: Sequence[str], every: 
     steps = np.arange(0, dQ.shape[1], every)
     xw = wheel_tracks(result)[:, steps]
     size = 2 * (spectra.shape[1] - 1)  # the FFTs' length
-    forces = [np.ascontiguousarray(f[::-1]) for f in dQ]  # each wheel's, backwards: the near sums' order
+    # each wheel's, backwards: the near sums' order
+    forces = [np.ascontiguousarray(f[::-1], dtype=np.float32 if single else np.float64) for f in dQ]
     behind, ahead = grid()
     rows = behind.size
     load = result.wagon.static_load
@@ -287,6 +295,7 @@ def _histories(result: Result, at: ArrayLike, quantities: Sequence[str], every: 
         total = np.zeros((x0.size, steps.size))
         split = split_table(result.track, result.speed, settings, q)
         assert split.near.shape[0] == behind.size + ahead.size, "split_table's cache is not the grid's"
+        near_all = split.near_single() if single else split.near
         for b in range(xw.shape[0]):
             xi = _distances(x0[:, None] - xw[b][None, :], q)  # [point, reading]
             total += steady_rows(result.track, result.speed, xi, q, load)
@@ -296,7 +305,7 @@ def _histories(result: Result, at: ArrayLike, quantities: Sequence[str], every: 
             if apart:  # the second points, and where both of a pair are on one side of the wheel, one reading
                 xi2 = _distances(x0[:, None] + apart * SPACING - xw[b][None, :], q)
                 total -= steady_rows(result.track, result.speed, xi2, q, load)
-                near, coefficients = split.differences(rows, apart)
+                near, coefficients = split.differences(rows, apart, single)
                 last = behind[rows - 1 - apart]  # the furthest first point of a pair that is one reading, each side
                 pair_behind = (xi >= behind[0]) & (xi <= last) & (xi2 < 0)
                 pair_ahead = (xi >= 0) & (xi <= ahead[rows - 1 - apart]) & (xi2 >= 0) & (xi2 <= ahead[-1])
@@ -310,7 +319,7 @@ def _histories(result: Result, at: ArrayLike, quantities: Sequence[str], every: 
             for d, into, where in readings:
                 for g, side in _sides(d, behind, ahead):
                     first_row = 0 if g[0] < 0 else behind.size  # split's rows: behind, then ahead
-                    side_readings(forces[b], split.near, split.coefficients, tails, first_row, g.size, float(g[0]),
+                    side_readings(forces[b], near_all, split.coefficients, tails, first_row, g.size, float(g[0]),
                                   SPACING, d, side if where is None else side & where, steps, into)  # fmt: skip
             if apart:
                 total -= second

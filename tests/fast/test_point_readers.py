@@ -81,6 +81,23 @@ def test_pair_differences_are_the_two_readings_less(run, every):
             assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max(), (apart, q)
 
 
+@pytest.mark.parametrize("every", [1, 10])
+def test_single_precision_readings_are_within_float32s_rounding_of_the_peak(run, every):
+    """The detector's shear differences with the near sums in float32 (a signal study's, kept in float32) against
+    those in float64: pairs 0.3 m apart (one reading each side of the wheel, two where it is between them) and
+    0.31 m apart (read as two points), within 1e-6 of the peak. The force and the weights rounded to float32
+    (6e-8 each) and 1,500 products summed in 8 lanes leave a few 1e-7 (measured 2e-7 at most, 40-120 km/h,
+    flats 0.1-0.8 mm, both Esx wagons): a few units in the last place of the float32 the study stores, and far
+    below the 6e-4 of the grid's interpolation."""
+    x = np.array([-1.5, -0.15, 0.0, 0.45, 4.2])
+    for apart in (0.3, 0.31):
+        want = TP.point_differences(run, x, apart, "shear", every)
+        got = TP.point_differences(run, x, apart, "shear", every, single=True)
+        assert got.dtype == np.float64 and got.shape == want.shape
+        error = np.abs(got - want).max() / np.abs(want).max()
+        assert 0 < error <= 1e-6, (apart, error)  # 0 would mean the sums did not run in float32
+
+
 def test_pair_differences_for_both_wheels_of_the_two_axle_wagon():
     r = wheelflat.simulate(wagon="esx-empty-two-axle", speed_kmh=60, revolutions=2.0)
     x = np.array([-3.0, 0.9])

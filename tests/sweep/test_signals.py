@@ -34,7 +34,8 @@ def test_a_signal_study_keeps_what_each_runs_instruments_read_and_resumes(tmp_pa
     assert ds["axlebox_acceleration"].attrs["units"] == "m s-2" and ds["time"].attrs["units"] == "s"
     assert json.loads(ds.attrs["signals_json"])["rate_hz"] == 10e3 and "sweep_spec_json" in ds.attrs
     # each case's signals are its single run's instruments, sampled every 10 steps (10 kHz at dt = 10 us), in
-    # float32 (rel 1e-6 of the signal's range); the slower case is longer, the faster padded with NaN
+    # float32 (rel 1e-6 of the signal's range; the detector's near sums made in float32 too, 2e-7 of its peak:
+    # tests/fast/test_point_readers.py); the slower case is longer, the faster padded with NaN
     for v, depth in ((60.0, 0.3), (120.0, 0.6)):
         r = wheelflat.simulate(wagon="esx-loaded", speed_kmh=v, revolutions=1.2, flat=Flat(depth=depth * 1e-3))
         case = ds.sel(speed=v, flat_depth=depth).isel(wagon=0, flat_length=0, contact=0)

@@ -128,7 +128,8 @@ class SignalSpec:
 
 def case_signals(result: Result, spec: SignalSpec) -> dict[str, NDArray]:
     """The signals of one run (with its series): ``{variable: values[channel, sample]}`` (float32: a detection
-    study's sensors resolve far less than its 7 digits)."""
+    study's sensors resolve far less than its 7 digits; the detector's readings are made with their near sums
+    in float32, within a few units in its last place of the peak, :func:`wheelflat.track_points._histories`)."""
     from ..sensors import axlebox_acceleration, rail_acceleration, sampling, wild_readings
 
     every = sampling(result.settings.dt, spec.rate_hz)
@@ -143,7 +144,7 @@ def case_signals(result: Result, spec: SignalSpec) -> dict[str, NDArray]:
             values = rail_acceleration(result, list(spec.rail_points), spec.rail_cutoff_hz, rate_hz=spec.rate_hz)[1]
         else:
             assert spec.wild_first_crib is not None
-            values = wild_readings(result, spec.wild_first_crib, spec.wild_cribs, every=every)[2]
+            values = wild_readings(result, spec.wild_first_crib, spec.wild_cribs, every=every, single=True)[2]
         out[SIGNALS[name][0]] = np.ascontiguousarray(values, dtype=np.float32)
     return out
 

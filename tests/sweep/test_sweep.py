@@ -255,6 +255,22 @@ def test_batch_plan_covers_every_case_once_longest_first(batch_size):
     assert [len([b for h, b in plan if h == g]) for g in groups] == ([6, 14, 1] if batch_size else [3, 2, 1])
 
 
+def test_batch_plan_ends_on_halved_batches():
+    """With ``halved``, the last batches of the longest-first order are cut in two: every case still once, one
+    kernel a batch, longest first, and the study ends on batches of half the cost of the others; a batch size
+    the caller gives is kept as given."""
+    groups = {("track", v): list(range(100 * g, 100 * g + 30)) for g, v in enumerate([1, 2, 3])}
+    cost = {i: 1e5 for idx in groups.values() for i in idx}
+    whole = plan_batches(groups, cost, target=5e5)
+    plan = plan_batches(groups, cost, target=5e5, halved=4)
+    assert sorted(i for _, b in plan for i in b) == sorted(cost)
+    assert all(set(b) <= set(groups[g]) for g, b in plan)
+    sizes = [len(b) for _, b in plan]
+    assert sizes == sorted(sizes, reverse=True) and len(plan) == len(whole) + 4
+    assert set(sizes[-8:]) == {2, 3} and sum(sizes[-8:]) == 4 * 5 and set(sizes[:-8]) == {5}  # 18 batches of 5
+    assert plan_batches(groups, cost, target=5e5, batch_size=5, halved=4) == plan_batches(groups, cost, 5e5, 5)
+
+
 def _mid_sweep_started(out: Path) -> tuple[subprocess.Popen, CaseStore]:
     """The program sweeping the MID study into ``out``, once 20 cases are stored."""
     proc = _cli("sweep", "--out", str(out), "--workers", "2", "--batch-size", "2", *MID)

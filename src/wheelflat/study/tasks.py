@@ -24,6 +24,9 @@ from .store import SERIES_METRICS, CaseStore
 # a worker's share of a study's time steps is cut into about this many batches: fewer tasks cost less Dask
 # traffic, more keep the end balanced and lose less work to an interrupt
 BATCHES_PER_WORKER = 8
+#: batches sent to each worker at a time (:func:`compute`): one running and one waiting, so that a worker does not
+#: wait for the next to arrive
+IN_FLIGHT_PER_WORKER = 2
 #: what only the assembly of the study needs: xarray, and dask.array, which xarray loads at its first
 #: Dataset where dask is installed (about 0.4 s each in a fresh process)
 ASSEMBLY_MODULES = ("xarray", "dask.array")
@@ -87,16 +90,31 @@ def batch_task(items: list[tuple[str, Scenario]], settings: SolverSettings, kern
     return out
 
 
+def placed_batch_task(*args: Any) -> tuple[str | None, list[tuple[Any, ...]]]:
+    """Dask task: :func:`batch_task`'s records, with the address of the worker that ran it (None outside a
+    worker), to which :func:`compute` sends the next batch."""
+    from distributed import get_worker
+
+    try:
+        worker: str | None = get_worker().address
+    except ValueError:
+        worker = None
+    return worker, batch_task(*args)
+
+
 def plan_batches(
-    groups: Mapping[Any, list[int]], cost: Mapping[int, float], target: float, batch_size: int | None = None
-) -> list[tuple[Any, list[int]]]:
+    groups: Mapping[Any, list[int]], cost: Mapping[int, float], target: float, batch_size: int | None = None,
+    halved: int = 0,
+) -> list[tuple[Any, list[int]]]:  # fmt: skip
     """Cut each group of cases (one track kernel each) into batches, longest first.
 
     A group is cut into batches of nearly equal numbers of cases: as many as its cost (time steps) holds
     ``target`` rounded (at least one), or, when ``batch_size`` is given, the fewest with at most
     ``batch_size`` cases each. Batches come back as ``(group, cases)``, sorted by cost, largest
     first (stable: equal costs keep the order of ``groups``), so that workers taking them in that order
-    end together (longest-processing-time-first scheduling).
+    end together (longest-processing-time-first scheduling). Without ``batch_size``, the ``halved`` last
+    batches of that order are each cut in two: the workers end on batches of half the size, and so closer
+    together (one may wait for the other's last batch).
     """
     planned: list[tuple[float, Any, list[int]]] = []
     for g, idx in groups.items():
@@ -109,6 +127,14 @@ def plan_batches(
             batch = idx[k * len(idx) // parts : (k + 1) * len(idx) // parts]
             planned.append((sum(cost[i] for i in batch), g, batch))
     planned.sort(key=lambda p: -p[0])
+    if not batch_size and halved:
+        cut = planned[-halved:]
+        planned = planned[:-halved]
+        for _, g, batch in cut:
+            for half in (batch[: len(batch) // 2], batch[len(batch) // 2 :]):
+                if half:
+                    planned.append((sum(cost[i] for i in half), g, half))
+        planned.sort(key=lambda p: -p[0])
     return [(g, batch) for _, g, batch in planned]
 
 
@@ -131,12 +157,11 @@ def compute(
         n_workers = workers_of(client, wait_for_workers)
         # batches of about 1/BATCHES_PER_WORKER of a worker's share of the steps (at least 2e5 steps)
         target = max(2e5, sum(cost.values()) / (BATCHES_PER_WORKER * n_workers))
-        plan = plan_batches(groups, cost, target, batch_size)
+        plan = plan_batches(groups, cost, target, batch_size, halved=2 * n_workers)
         # the kernels are submitted first, in the order the batches need them (Dask holds tasks that need
         # nothing in its queue and hands one to a worker with a free thread, so kernels and ready batches
-        # interleave); the batches follow longest first, so the study ends on its smallest ones. One
-        # client.map each, whose tasks Dask ranks in list order: a submit per task costs the scheduler,
-        # which shares this process, a graph update each
+        # interleave), one client.map each, whose tasks Dask ranks in list order; the batches follow, a few at
+        # a time (below)
         needed = list(dict.fromkeys(g for g, _ in plan))
         tracks, speeds = [g[0] for g in needed], [g[1] for g in needed]
         kernels = dict(zip(needed, client.map(kernel_task, tracks, speeds, [s] * len(needed), pure=False), strict=True))
@@ -145,18 +170,48 @@ def compute(
         if quantities:  # each speed's point kernels made once, not by each worker its batches reach
             split = client.map(points_task, tracks, speeds, [s] * len(needed), [quantities] * len(needed), pure=False)
             points = dict(zip(needed, split, strict=True))
-        futures = client.map(
-            batch_task, [[(keys[j], params[j]) for j in batch] for _, batch in plan], [s] * len(plan),
-            [kernels[g] for g, _ in plan], [None if stage is None else stage.spec] * len(plan), [rail] * len(plan),
-            [points[g] for g, _ in plan], pure=False,
-        )  # fmt: skip
+        spec = None if stage is None else stage.spec
+
+        def send(index: int, worker: str | None) -> Any:  # the plan's batch ``index``, to be run by ``worker``
+            g, batch = plan[index]
+            return client.submit(
+                placed_batch_task, [(keys[j], params[j]) for j in batch], s, kernels[g], spec, rail, points[g],
+                pure=False, workers=None if worker is None else [worker], allow_other_workers=True,
+            )  # fmt: skip
+
+        # each worker thread is sent IN_FLIGHT_PER_WORKER batches, and another each time one of its own comes
+        # back, longest first: left to place a study's batches sent at once, Dask queued them by where their
+        # inputs were (a speed's point kernels, 8 MB) and did not move them, so that one worker could stand
+        # idle for a second or more at the end while the other worked through its queue. A batch sent to a
+        # worker that is gone is run by another (allow_other_workers); a worker that joins a remote cluster
+        # later is sent its share as it is seen
+        seen: set[str] = set()
+        sent = 0
+
+        def fill() -> list[Any]:  # the first batches of the workers not seen before
+            nonlocal sent
+            new = [w for w, n in client.nthreads().items() if w not in seen for _ in range(IN_FLIGHT_PER_WORKER * n)]
+            seen.update(new)
+            first = [send(sent + i, w) for i, w in enumerate(new[: len(plan) - sent])]
+            sent += len(first)
+            return first
+
         with progress_bar(quiet) as bar:
             task = bar.add_task("sweep", total=total, completed=reused)
             # the workers are forked by now; a signal study writes its store with zarr
             loading = import_in_background(ASSEMBLY_MODULES + ("zarr",) * (stage is not None))
             try:
-                for fut in as_completed(futures):
-                    records = fut.result()
+                first = fill()
+                if not first:  # the workers counted have left since: the first batch to whichever takes it
+                    first, sent = [send(0, None)], 1
+                running = as_completed(first)
+                for fut in running:
+                    worker, records = fut.result()
+                    if cluster is None and sent < len(plan):
+                        running.update(fill())
+                    if sent < len(plan):
+                        running.add(send(sent, worker))
+                        sent += 1
                     if stage is not None:  # the signals are kept before the journal says the case is done
                         stage.put([(key, arrays) for key, _, arrays in records])
                         records = [(key, m) for key, m, _ in records]

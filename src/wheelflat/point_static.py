@@ -37,6 +37,23 @@ def steady_rows(track: Track, speed: float, offsets: NDArray, quantity: str, loa
     return out.reshape(np.shape(offsets))
 
 
+def steady_differences(
+    track: Track, speed: float, offsets: NDArray, apart: float, quantity: str, load: float
+) -> NDArray:
+    """:func:`steady_rows` at ``offsets`` less :func:`steady_rows` at ``offsets + apart`` [m] (a crib's pair of
+    gauges, :func:`wheelflat.track_points.point_differences`), in one pass: where both are on one side of the
+    load, each pole's exponential at the first distance times its residue less the same at the second is one
+    term, ``Res (1 - exp(i r apart)) exp(i r d)``; where the load is between them, the second is read alone
+    by its own exponentials. A distance of the second at 0 m reads the shear just ahead of the load."""
+    from .track import check_offsets
+
+    d = np.ascontiguousarray(np.atleast_2d(np.asarray(offsets, dtype=float)))
+    check_offsets(d, quantity)
+    out = np.empty(d.shape)
+    _residue_rows(*_poles(track, float(speed), quantity), d, load, out, float(apart))
+    return out.reshape(np.shape(offsets))
+
+
 @functools.lru_cache(maxsize=32)
 def _poles(track: Track, speed: float, quantity: str) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """The constant load's poles and residues (:func:`wheelflat.track.moving_frame_poles`), those ahead of the
@@ -51,11 +68,12 @@ def _poles(track: Track, speed: float, quantity: str) -> tuple[NDArray, NDArray,
 @njit(cache=True)
 def _residue_rows(
     ahead: NDArray, terms_ahead: NDArray, behind: NDArray, terms_behind: NDArray, d: NDArray, load: float,
-    out: NDArray,
+    out: NDArray, apart: float = 0.0,
 ) -> None:  # fmt: skip
     """``out[p, k] = load Re(i sum Res exp(i r d))`` over the poles ``ahead`` for ``d >= 0``, ``-i sum`` over
     ``behind`` for d < 0 (track.residue_sum), each exponential the last one's times the step's where the
-    distances step evenly (module docstring)."""
+    distances step evenly (module docstring); with ``apart`` > 0 [m], less the same at ``d + apart``
+    (:func:`steady_differences`)."""
     n = max(ahead.size, behind.size)
     poles = np.zeros((2, n), dtype=np.complex128)  # row 0 ahead, row 1 behind; a missing pole has no residue
     terms = np.zeros((2, n), dtype=np.complex128)
@@ -63,6 +81,9 @@ def _residue_rows(
     terms[0, : ahead.size] = 1j * load * terms_ahead
     poles[1, : behind.size] = behind
     terms[1, : behind.size] = -1j * load * terms_behind
+    reading = terms.copy()  # what each exponential at d is weighted by: with a pair on one side, both readings
+    if apart > 0.0:
+        reading *= 1.0 - np.exp(1j * poles * apart)
     decay = np.max(np.abs(poles.imag)) if n else 0.0
     e = np.empty(n, dtype=np.complex128)
     f = np.empty(n, dtype=np.complex128)
@@ -87,6 +108,11 @@ def _residue_rows(
                     e[j] = np.exp(1j * poles[here, j] * x)
                     f[j] = np.exp(1j * poles[here, j] * step)
             s = 0.0
-            for j in range(n):
-                s += (terms[here, j] * e[j]).real
+            x2 = x + apart
+            if apart > 0.0 and (0 if x2 >= 0.0 else 1) != here:  # the load between them: the second alone
+                for j in range(n):
+                    s += (terms[here, j] * e[j]).real - (terms[0, j] * np.exp(1j * poles[0, j] * x2)).real
+            else:
+                for j in range(n):
+                    s += (reading[here, j] * e[j]).real
             out[p, k] = s

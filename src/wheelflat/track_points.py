@@ -277,7 +277,7 @@ def _histories(
     about twice as fast; the detector's shear differences within a few 1e-7 of their largest value
     (tests/fast/test_point_readers.py; the rail's acceleration, with sharper kernels, within 4e-6)."""
     from .point_memory import folded_convolutions, side_readings
-    from .point_static import steady_rows
+    from .point_static import steady_differences, steady_rows
 
     if not (isinstance(every, int | np.integer) and every >= 1):
         raise ParameterError(f"every = {every!r}: readings are taken every whole number of steps, 1 or more")
@@ -298,13 +298,15 @@ def _histories(
         near_all = split.near_single() if single else split.near
         for b in range(xw.shape[0]):
             xi = _distances(x0[:, None] - xw[b][None, :], q)  # [point, reading]
-            total += steady_rows(result.track, result.speed, xi, q, load)
+            if apart:  # the static loads' shape at both points of each pair, one less the other
+                total += steady_differences(result.track, result.speed, xi, apart * SPACING, q, load)
+            else:
+                total += steady_rows(result.track, result.speed, xi, q, load)
             # each tail shape convolved with the wheel's force, once for all points
             tails = folded_convolutions(spectra[b], split.tail_spectra(size), steps.size, every)
             readings = [(xi, total, None)]
             if apart:  # the second points, and where both of a pair are on one side of the wheel, one reading
                 xi2 = _distances(x0[:, None] + apart * SPACING - xw[b][None, :], q)
-                total -= steady_rows(result.track, result.speed, xi2, q, load)
                 near, coefficients = split.differences(rows, apart, single)
                 last = behind[rows - 1 - apart]  # the furthest first point of a pair that is one reading, each side
                 pair_behind = (xi >= behind[0]) & (xi <= last) & (xi2 < 0)

@@ -15,7 +15,7 @@ from wheelflat import ParameterError
 from wheelflat import track_points as TP
 from wheelflat.kernel import kernel_settings
 from wheelflat.point_memory import folded_convolutions
-from wheelflat.point_static import steady_rows
+from wheelflat.point_static import steady_differences, steady_rows
 from wheelflat.track_response import spectra_of, steady_response
 
 
@@ -38,6 +38,20 @@ def test_static_rows_are_the_residue_sums(run, quantity):
         got = steady_rows(run.track, run.speed, d, quantity, 1e5)
         assert got.shape == want.shape and np.all(np.isfinite(got))
         assert np.abs(got - want).max() <= 1e-13 * np.abs(want).max(), d.shape
+
+
+@pytest.mark.parametrize("quantity", ["shear", "displacement", "pad_force"])
+def test_static_differences_are_the_residue_sums_less(run, quantity):
+    """Pairs 0.3 m apart stepping through the load (both ahead, the load between them, both behind; for the
+    shear, the second point 1e-12 m ahead of the load) against the residue sums at each less: within 1e-13
+    of the largest value of the rows (their round-off; the difference itself may be far smaller)."""
+    d = np.array([[1.2], [0.64]]) - np.arange(1500) * 1.1e-3
+    d[0, 700] = -0.3 + 1e-12  # the second point just ahead of the load
+    first = steady_response(run.track, run.speed, d, quantity, 1e5)
+    want = first - steady_response(run.track, run.speed, d + 0.3, quantity, 1e5)
+    got = steady_differences(run.track, run.speed, d, 0.3, quantity, 1e5)
+    assert got.shape == want.shape and np.any((d < 0) & (d + 0.3 >= 0)) and np.any(d >= 0) and np.any(d < -0.3)
+    assert np.abs(got - want).max() <= 1e-13 * np.abs(first).max()
 
 
 def test_static_rows_refuse_the_shear_under_the_load(run):

@@ -74,14 +74,19 @@ class SplitKernels:
         """R, the number of tail shapes."""
         return int(self.tails.shape[0])
 
-    def tail_spectra(self, size: int) -> NDArray:
-        """The rfft of the tail shapes zero-padded to ``size``, kept for the next runs of that FFT length (the
-        cases of a study at one speed): what :func:`wheelflat.track_response.convolved_spectra` takes."""
+    def tail_spectra(self, size: int, dtype: Any = np.complex128) -> NDArray:
+        """The rfft of the tail shapes zero-padded to ``size`` (complex128, or rounded to complex64), kept for the
+        next runs of that FFT length (the cases of a study at one speed): what
+        :func:`wheelflat.track_response.convolved_spectra` and :func:`folded_convolutions` take."""
         kept = self.__dict__.setdefault("_spectra", {})  # not a field: not compared, not stored
         if size not in kept:
             kept.clear()  # one length at a time: 6.5 MB at the default dt and 40 km/h
             kept[size] = np.fft.rfft(self.tails, size, axis=1)
-        return np.asarray(kept[size])
+        if np.dtype(dtype) == np.complex128:
+            return np.asarray(kept[size])
+        if (size, "single") not in kept:
+            kept[size, "single"] = kept[size].astype(np.complex64)
+        return np.asarray(kept[size, "single"])
 
     def near_single(self) -> NDArray:
         """The near weights in single precision (float32), for the readings of :func:`side_readings` made in it;
@@ -260,7 +265,7 @@ def folded_convolutions(spectrum: NDArray, weight_spectra: NDArray, count: int, 
     size = 2 * (spectrum.size - 1)
     if size % every:
         raise ValueError(f"the FFTs' length {size} is not a multiple of every = {every}")
-    folded = np.empty((weight_spectra.shape[0], size // every // 2 + 1), dtype=np.complex128)
+    folded = np.empty((weight_spectra.shape[0], size // every // 2 + 1), dtype=np.result_type(spectrum, weight_spectra))
     _fold_products(spectrum, weight_spectra, every, folded)
     return np.fft.irfft(folded, size // every, axis=1)[:, :count] / every
 

@@ -273,15 +273,16 @@ def _histories(
 ) -> dict[str, NDArray]:
     """:func:`point_histories` (``apart`` = 0), or with ``apart`` rows of the grid the differences of
     :func:`point_differences`. ``single``: the near sums in float32, the force and the near weights rounded to
-    it (:func:`wheelflat.point_memory.side_readings`), for signals kept in float32 (a signal study's detector):
-    about twice as fast; the detector's shear differences within a few 1e-7 of their largest value
-    (tests/fast/test_point_readers.py; the rail's acceleration, with sharper kernels, within 4e-6)."""
+    it (:func:`wheelflat.point_memory.side_readings`), and the tail shapes' convolutions by FFTs in single
+    precision, for signals kept in float32 (a signal study's detector): about twice as fast; the detector's shear
+    differences within a few 1e-7 of their largest value (tests/fast/test_point_readers.py; the rail's
+    acceleration, with sharper kernels, within 4e-6)."""
     from .point_memory import folded_convolutions, side_readings
     from .point_static import steady_differences, steady_rows
 
     if not (isinstance(every, int | np.integer) and every >= 1):
         raise ParameterError(f"every = {every!r}: readings are taken every whole number of steps, 1 or more")
-    x0, dQ, settings, spectra = _reading_inputs(result, at, every)
+    x0, dQ, settings, spectra = _reading_inputs(result, at, every, single)
     steps = np.arange(0, dQ.shape[1], every)
     xw = wheel_tracks(result)[:, steps]
     size = 2 * (spectra.shape[1] - 1)  # the FFTs' length
@@ -303,7 +304,7 @@ def _histories(
             else:
                 total += steady_rows(result.track, result.speed, xi, q, load)
             # each tail shape convolved with the wheel's force, once for all points
-            tails = folded_convolutions(spectra[b], split.tail_spectra(size), steps.size, every)
+            tails = folded_convolutions(spectra[b], split.tail_spectra(size, spectra.dtype), steps.size, every)
             readings = [(xi, total, None)]
             if apart:  # the second points, and where both of a pair are on one side of the wheel, one reading
                 xi2 = _distances(x0[:, None] + apart * SPACING - xw[b][None, :], q)
@@ -361,10 +362,12 @@ def reference_histories(
     return out
 
 
-def _reading_inputs(result: Result, at: ArrayLike, every: int = 1) -> tuple[NDArray, NDArray, SolverSettings, NDArray]:
+def _reading_inputs(
+    result: Result, at: ArrayLike, every: int = 1, single: bool = False
+) -> tuple[NDArray, NDArray, SolverSettings, NDArray]:
     """What both readers take from a run: the points ``at`` (checked), each wheel's dynamic force ``dQ[b, i]``,
     the kernels' settings and the forces' spectra (:func:`wheelflat.track_response.spectra_of`, a length that
-    ``every`` divides)."""
+    ``every`` divides; of the force rounded to float32 with ``single``, complex64 where numpy's FFT keeps it)."""
     from .kernel import kernel_settings
     from .track_response import spectra_of
 
@@ -373,7 +376,8 @@ def _reading_inputs(result: Result, at: ArrayLike, every: int = 1) -> tuple[NDAr
     x0 = check_points(at, result.scenario, result.settings)
     dQ = np.atleast_2d(result.series["dQ"])
     settings = kernel_settings(result.settings)
-    return x0, dQ, settings, spectra_of(dQ, int(round(settings.memory / settings.dt)) + 1, every)
+    force = dQ.astype(np.float32) if single else dQ
+    return x0, dQ, settings, spectra_of(force, int(round(settings.memory / settings.dt)) + 1, every)
 
 
 def _distances(xi: NDArray, quantity: str) -> NDArray:

@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import __version__
 from .._io import write_atomic_many, write_error
+from .._signals import interrupts_deferred
 from ..metrics import METRICS, STUDY_WHEEL_METRICS
 from ..params import ParameterError
 from ..registry import lookup
@@ -151,7 +152,10 @@ def write_zarr(
     tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
     shutil.rmtree(tmp, ignore_errors=True)
     try:
-        ds.to_zarr(tmp, mode="w", zarr_format=2, consolidated=True, encoding=encoding or {})
+        # Ctrl-C is held while zarr writes (raised once it is done, and the store removed): dask's threads may
+        # write its chunks, and would go on writing into the store removed on the way out
+        with interrupts_deferred():
+            ds.to_zarr(tmp, mode="w", zarr_format=2, consolidated=True, encoding=encoding or {})
         if before_rename is not None:
             before_rename()
     except BaseException as e:

@@ -162,6 +162,38 @@ def _case_chunks(shape: tuple[int, ...], case_bytes: int) -> tuple[int, ...]:
     return tuple(chunks)
 
 
+class _Padded:
+    """One signal of every case of a study as an array of ``(*study shape, channels, n_time)``, float32, NaN past
+    each case's own channels and samples, made a block at a time where it is read (a chunk of the store): the
+    whole array is never held. ``cases[i]``: the signal of the i-th case in the study's C order."""
+
+    def __init__(self, shape: tuple[int, ...], channels: int, n_time: int) -> None:
+        self.study_shape = shape
+        self.shape = (*shape, channels, n_time)
+        self.ndim = len(self.shape)
+        self.dtype = np.dtype(np.float32)
+        self.cases: dict[int, NDArray] = {}
+
+    def __getitem__(self, key: tuple[slice, ...]) -> NDArray:
+        ranges = [range(*k.indices(n)) for k, n in zip(key, self.shape, strict=True)]
+        out = np.full(tuple(len(r) for r in ranges), np.nan, dtype=np.float32)
+        study, (channels, times) = ranges[:-2], ranges[-2:]
+        for local in np.ndindex(*(len(r) for r in study)):
+            at = tuple(r[i] for r, i in zip(study, local, strict=True))
+            a = self.cases.get(int(np.ravel_multi_index(at, self.study_shape)))
+            if a is not None:
+                part = a[channels.start : channels.stop, times.start : times.stop]
+                out[(*local, slice(0, part.shape[0]), slice(0, part.shape[1]))] = part
+        return out
+
+    def lazy(self, chunks: tuple[int, ...]) -> Any:
+        """A dask array of it, in ``chunks``."""
+        import dask.array as da
+
+        meta = np.empty((0,) * self.ndim, dtype=np.float32)
+        return da.from_array(self, chunks=chunks, lock=False, asarray=False, meta=meta)
+
+
 def write_signals(
     study: Any, dims: list[str], spec: SignalSpec, keys: list[str], stage: SignalStage, out: Path, wheels: int
 ) -> Path:
@@ -194,14 +226,19 @@ def write_signals(
             coords.setdefault(cdim, (cdim, np.array(spec.rail_points), {"long_name": "track position (0: where "
                                      "the flat's centre first meets the rail)", "units": "m"}))  # fmt: skip
         coords.setdefault(cdim, (cdim, np.arange(1, channels[var] + 1), {"long_name": f"{channel}, 1 first"}))
-        data[var] = ((*dims, cdim, "time"), np.full((*shape, channels[var], n_time), np.nan, dtype=np.float32),
-                     {"long_name": long_name, "units": unit})  # fmt: skip
+        attrs = {"long_name": long_name, "units": unit}
+        data[var] = ((*dims, cdim, "time"), _Padded(shape, channels[var], n_time), attrs)
     data["samples"] = (dims, lengths.reshape(shape).astype(np.int32), {"long_name": "the case's samples", "units": "1"})
     place = {k: i for i, k in enumerate(keys)}
     for k, arrays in stage.read(keys):
-        idx = np.unravel_index(place[k], shape)
         for v, a in arrays.items():
-            data[v][1][(*idx, slice(0, a.shape[0]), slice(0, a.shape[1]))] = a
+            data[v][1].cases[place[k]] = a
+    encoding = {}
+    for var in (SIGNALS[n][0] for n in spec.names):
+        padded = data[var][1]
+        chunks = (*_case_chunks(shape, 4 * padded.shape[-2] * n_time), *padded.shape[-2:])  # float32
+        encoding[var] = {"chunks": chunks}
+        data[var] = (data[var][0], padded.lazy(chunks), data[var][2])
     labels = {v: study[v] for v in study.data_vars}  # the metrics: the labels of each case
     ds = xr.Dataset(data, coords=coords).assign(labels)
     ds.attrs = dict(study.attrs) | {
@@ -210,11 +247,11 @@ def write_signals(
         "sampling_rate_hz": spec.rate_hz,
         "modelled_wheels": wheels,
     }
-    encoding = {}
-    for var in (SIGNALS[n][0] for n in spec.names):
-        n_channels = ds.sizes[ds[var].dims[-2]]
-        encoding[var] = {"chunks": (*_case_chunks(shape, 4 * n_channels * n_time), n_channels, n_time)}  # float32
-    write_zarr(ds, store, encoding)
+    import dask
+
+    # the chunks are made from the cases as they are written, by dask's threads (two chunks compress at once)
+    with dask.config.set(scheduler="threads"):
+        write_zarr(ds, store, encoding)
     if stage.bad:
         warnings.warn(f"{stage.dir}: {stage.bad} files of signals did not check and were computed again", stacklevel=2)
     return store

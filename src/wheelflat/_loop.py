@@ -15,6 +15,9 @@ from ._jit import njit
 
 #: a march looks at its stop flag every CHECK_EVERY + 1 steps (a few ms of work)
 CHECK_EVERY = 0xFFFF
+#: what a march keeps of each step (its ``keep``): the metrics only; the contact forces and the accelerations
+#: besides (what a signal study's instruments read: fast_any.FORCE_SERIES); every series
+KEEP_NONE, KEEP_FORCES, KEEP_ALL = 0, 1, 2
 
 #: slots of the metrics array filled by a march (see metrics.Accumulator for their definitions)
 (M_QMAX, M_QMIN, M_DQMAX, M_LOSS, M_ACC, M_SLIPPED, M_TRANSITIONS, M_BAD_STEP, M_LOSS_LONGEST, M_LOSS_COUNT,

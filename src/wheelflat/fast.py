@@ -20,6 +20,9 @@ from typing import Any
 import numpy as np
 
 from ._loop import (
+    KEEP_ALL,
+    KEEP_FORCES,
+    KEEP_NONE,
     M_ACC,
     M_BAD_STEP,
     M_DQMAX,
@@ -37,7 +40,7 @@ from ._loop import (
     N_METRICS,
 )
 from .checks import check_series_memory
-from .fast_any import SERIES, any_arguments, march_any, series_blocks
+from .fast_any import FORCE_SERIES, SERIES, any_arguments, march_any, series_blocks
 from .fast_layout import layout_arguments, layout_of, loop_for
 from .fast_quarter import is_quarter, march_quarter, quarter_arguments
 from .kernel import TrackKernel, track_kernel
@@ -73,7 +76,7 @@ def warm_up() -> None:
     system = compile_system(scenario, SolverSettings(revolutions=0.05))
     memory = TrackMemory.single(np.full(2, 1e-9), np.zeros(1, complex), np.zeros(1, complex))
     loop, args = _loop(system, memory)
-    loop(1, system.dt, *args, 0, series_blocks(system, 1), False, np.zeros(N_METRICS), np.zeros(1, dtype=np.bool_))
+    loop(1, system.dt, *args, 0, series_blocks(system, 1), KEEP_NONE, np.zeros(N_METRICS), np.zeros(1, dtype=np.bool_))
 
 
 def _run_march(loop: Any, n: int, *args: Any) -> None:
@@ -96,22 +99,26 @@ def _run_march(loop: Any, n: int, *args: Any) -> None:
 
 
 def march_fast(
-    system: System, memory: TrackMemory, keep_series: bool = True, any_layout: bool = False
-) -> dict[str, Any]:
+    system: System, memory: TrackMemory, keep_series: bool = True, any_layout: bool = False,
+    forces_only: bool = False,
+) -> dict[str, Any]:  # fmt: skip
     """March ``system`` with ``memory``'s near weights and exponential tail; see the module docstring.
 
     The quarter wagon runs on :mod:`wheelflat.fast_quarter`, every other layout on the loop generated for it
     (:mod:`wheelflat.fast_layout`) or, where that takes no such layout, on :mod:`wheelflat.fast_any`;
     ``any_layout=True`` runs the array loop whatever the layout (the tests hold the loops to the reference).
+    ``forces_only`` (with ``keep_series``): of the series, only the contact forces and the accelerations
+    (:data:`wheelflat.fast_any.FORCE_SERIES`, what a signal study's instruments read), the same values.
     """
     n, dt = system.steps, system.dt
-    series = series_blocks(system, n + 1 if keep_series else 1)
+    keep = KEEP_NONE if not keep_series else KEEP_FORCES if forces_only else KEEP_ALL
+    series = series_blocks(system, n + 1 if keep_series else 1, keep)
     veh = system.vehicle
     metrics = np.zeros((veh.n_wheels, N_METRICS))
     extra = np.zeros(len(veh.observed) - veh.n_wheels)
     loop, args = _loop(system, memory, any_layout)
     out_arrays = (metrics[0],) if loop is march_quarter else (metrics, extra)
-    _run_march(loop, n, dt, *args, system.passages.complete, series, keep_series, *out_arrays)
+    _run_march(loop, n, dt, *args, system.passages.complete, series, keep, *out_arrays)
     if metrics[0, M_BAD_STEP] >= 0:
         step = int(metrics[0, M_BAD_STEP])
         raise NumericalError(f"non-finite state at step {step} (t = {step * dt:.6g} s)")
@@ -136,7 +143,8 @@ def march_fast(
     if keep_series:
         out["t"] = np.arange(n + 1) * dt
         for name, block in zip(SERIES, series, strict=True):
-            out[name] = np.ascontiguousarray(block.T)
+            if keep == KEEP_ALL or name in FORCE_SERIES:
+                out[name] = np.ascontiguousarray(block.T)
         out["dQ"] = out["Q"] - system.contacts.static_load[:, None]
     return out
 
@@ -177,9 +185,11 @@ def fast_memory(system: System, point: TrackKernel) -> TrackMemory:
     return TrackMemory.assembled([[(k.near, k.poles, k.residues) for k in row] for row in kernels])
 
 
-def solve_system(system: System, kernel: TrackKernel | None = None, keep_series: bool = True) -> dict[str, Any]:
+def solve_system(
+    system: System, kernel: TrackKernel | None = None, keep_series: bool = True, forces_only: bool = False
+) -> dict[str, Any]:
     """:func:`solve_fast` for a compiled :class:`System`: its track kernel from the cache (or ``kernel``), the
-    march, the series named."""
+    march, the series named (with ``forces_only``, those :func:`march_fast` keeps then)."""
     settings, speed = system.settings, system.speed
     if keep_series:
         check_series_memory(system.steps, settings)
@@ -187,5 +197,5 @@ def solve_system(system: System, kernel: TrackKernel | None = None, keep_series:
         kernel = track_kernel(system.scenario.track, speed, settings)
     elif not (math.isclose(kernel.dt, settings.dt) and math.isclose(kernel.speed, speed)):
         raise ParameterError(f"track kernel is for dt={kernel.dt:g} s, V={kernel.speed:g} m/s, not this run")
-    raw = march_fast(system, fast_memory(system, kernel), keep_series)
+    raw = march_fast(system, fast_memory(system, kernel), keep_series, forces_only=forces_only)
     return named_series(system, raw) if keep_series else raw

@@ -17,6 +17,8 @@ import numpy as np
 from ._jit import njit
 from ._loop import (
     CHECK_EVERY,
+    KEEP_ALL,
+    KEEP_FORCES,
     M_ACC,
     M_BAD_STEP,
     M_DQMAX,
@@ -302,7 +304,7 @@ def march_any(
     Qo: np.ndarray, hertz: np.ndarray, kH: np.ndarray, CH: np.ndarray, delta_o: np.ndarray,
     in_wheel: np.ndarray, in_kind: np.ndarray, in_par: np.ndarray, impact_term: int, in_paths: np.ndarray,
     compliance: np.ndarray, near: np.ndarray, lengths: np.ndarray, terms: np.ndarray, tail: np.ndarray,
-    complete: int, series: tuple, keep: bool, metrics: np.ndarray, extra: np.ndarray, stop: np.ndarray,
+    complete: int, series: tuple, keep: int, metrics: np.ndarray, extra: np.ndarray, stop: np.ndarray,
 ) -> None:  # fmt: skip
     nel, ndof = shape.shape
     nw = wheel_dof.size
@@ -551,13 +553,16 @@ def march_any(
                 slipped[element_wheel[e]] = True
             if broke[e]:
                 transitions[element_wheel[e]] += 1
-        if keep:
+        if keep:  # KEEP_FORCES and up: the forces and accelerations; KEEP_ALL: the rest too
             for d in range(ndof):
-                sz[i, d] = z[d]
-                sv[i, d] = v[d]
                 sa[i, d] = a[d]
             for w in range(nw):
                 sq[i, w] = Qo[w] + dQ[w]
+        if keep > KEEP_FORCES:
+            for d in range(ndof):
+                sz[i, d] = z[d]
+                sv[i, d] = v[d]
+            for w in range(nw):
                 srail[i, w] = hist[w] + c0[w] * dQ[w]
                 sr[i, w] = r[w]
             for e in range(nel):
@@ -597,11 +602,16 @@ def any_arguments(system: System, memory: TrackMemory) -> tuple[Any, ...]:
 
 #: the series blocks, in the order of the ``series`` tuple: per coordinate, per wheel, per element
 SERIES = ("z", "v", "a", "Q", "rail", "r", "friction", "stuck")
+#: the series blocks kept with KEEP_FORCES (:data:`wheelflat._loop.KEEP_FORCES`)
+FORCE_SERIES = ("a", "Q")
 
 
-def series_blocks(system: System, rows: int) -> tuple[np.ndarray, ...]:
-    """Empty series blocks (:data:`SERIES`), rows x (coordinates, wheels or elements)."""
+def series_blocks(system: System, rows: int, keep: int = KEEP_ALL) -> tuple[np.ndarray, ...]:
+    """Empty series blocks (:data:`SERIES`), rows x (coordinates, wheels or elements); with ``keep`` =
+    KEEP_FORCES, those not in :data:`FORCE_SERIES` one row only (the loop's first, never written past)."""
     veh = system.vehicle
     nd, nw, ne = len(veh.dofs), veh.n_wheels, veh.n_elements
-    blocks = [np.zeros((rows, k)) for k in (nd, nd, nd, nw, nw, nw, ne)]
-    return (*blocks, np.zeros((rows, ne), dtype=np.bool_))
+    blocks = [np.zeros((rows if keep != KEEP_FORCES or name in FORCE_SERIES else 1, k))
+              for name, k in zip(SERIES, (nd, nd, nd, nw, nw, nw, ne, ne), strict=True)]  # fmt: skip
+    blocks[-1] = blocks[-1].astype(np.bool_)
+    return tuple(blocks)

@@ -19,6 +19,7 @@ import numpy as np
 from ._jit import njit
 from ._loop import (
     CHECK_EVERY,
+    KEEP_FORCES,
     M_ACC,
     M_BAD_STEP,
     M_DQMAX,
@@ -94,7 +95,7 @@ def march_quarter(
     W: float,
     complete: int,
     series: tuple,
-    keep: bool,
+    keep: int,
     metrics: np.ndarray,
     stop: np.ndarray,
 ) -> None:
@@ -282,8 +283,11 @@ def march_quarter(
             slipped = True
         if broke:
             transitions += 1
-        if keep:
+        if keep:  # KEEP_FORCES and up: the forces and accelerations; KEEP_ALL: the rest too
             sq[i, 0] = Q
+            sa[i, 0] = ac
+            sa[i, 1] = aw
+        if keep > KEEP_FORCES:
             sz[i, 0] = zc
             sz[i, 1] = zw
             sv[i, 0] = vc
@@ -291,8 +295,6 @@ def march_quarter(
             srail[i, 0] = hist + c0 * dQ
             sr[i, 0] = r
             sfr[i, 0] = fr
-            sa[i, 0] = ac
-            sa[i, 1] = aw
             sst[i, 0] = stuck
     close_impact(metrics, impact, complete, cur_q, cur_a)
     metrics[M_QMAX] = q_max

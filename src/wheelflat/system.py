@@ -239,7 +239,8 @@ def named_series(system: System, raw: dict[str, Any]) -> dict[str, Any]:
     accelerations (``vc``, ``ac``; ``vp``, ``ap``); per wheel ``Q, dQ, rail, r`` and the wheel's ``zw, vw,
     aw``, per element ``friction, elastic, stuck``. With one wheel each is a series; with several an array
     (wheel, time), the elements' too where each wheel has one (else ``friction_1, ...``), and ``ac_axle``,
-    the carbody's vertical acceleration above each axle.
+    the carbody's vertical acceleration above each axle. Of a march that kept the forces and accelerations
+    only: ``t, Q, dQ, aw`` (and ``ac_axle``).
     """
     veh = system.vehicle
     nw = veh.n_wheels
@@ -248,6 +249,13 @@ def named_series(system: System, raw: dict[str, Any]) -> dict[str, Any]:
     def per_wheel(block: np.ndarray) -> np.ndarray:
         return block[0] if nw == 1 else block
 
+    if "z" not in raw:  # a march that kept the forces and accelerations only (march_fast's forces_only)
+        out |= {"Q": per_wheel(raw["Q"]), "dQ": per_wheel(raw["dQ"]), "aw": per_wheel(raw["a"][veh.wheel_dof])}
+        if nw > 1:
+            out["ac_axle"] = veh.observed[:nw] @ raw["a"]
+        if "metrics" in raw:
+            out["metrics"] = raw["metrics"]
+        return out
     for key in ("Q", "dQ", "rail", "r"):
         out[key] = per_wheel(raw[key])
     for key, name in (("z", "zw"), ("v", "vw"), ("a", "aw")):

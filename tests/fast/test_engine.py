@@ -339,3 +339,24 @@ def test_a_generated_loops_source_file_is_checked_when_loaded(tmp_path, monkeypa
     assert fast_layout._place("wheelflat_march_test", text).stat().st_mtime_ns == stamp
     path.write_text("x = 2\n")
     assert fast_layout._place("wheelflat_march_test", text).read_text() == text
+
+
+@pytest.mark.parametrize("any_layout", [False, True])
+@pytest.mark.parametrize("wagon", ["esx-loaded", "esx-empty-two-axle"])
+def test_a_march_that_keeps_the_forces_only_keeps_the_same_forces(wagon, any_layout):
+    """forces_only (a signal study's march) writes the contact forces and the accelerations only: the same
+    values as the march that keeps every series (the same loop, the other series' writes left out), the same
+    metrics, and no other series; on the quarter wagon's loop, the generated two-axle loop and the array loop."""
+    scenario = Scenario(presets.wagon(wagon), presets.track("ballasted-concrete"), Contact(), Flat(depth=0.6e-3),
+                        60 / 3.6)  # fmt: skip
+    system = compile_system(scenario, S)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # 0.02 s of memory is short for the static compliance: the same for all
+        G = track_green_function(scenario.track, scenario.speed, S)
+    memory = direct_memory(system, G.weights, G.static_compliance)
+    whole = march_fast(system, memory, any_layout=any_layout)
+    forces = march_fast(system, memory, any_layout=any_layout, forces_only=True)
+    assert set(forces) == {"t", "a", "Q", "dQ", "metrics"}
+    for key in ("t", "a", "Q", "dQ"):
+        assert np.array_equal(forces[key], whole[key]), key
+    assert forces["metrics"] == whole["metrics"]

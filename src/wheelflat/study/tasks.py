@@ -74,7 +74,7 @@ def batch_task(items: list[tuple[str, Scenario]], settings: SolverSettings, kern
             else:  # the series, named as a run's, for the instruments and the rail
                 from ..results import Result
 
-                series = solve_system(system, kernel)
+                series = solve_system(system, kernel, forces_only=not rail)  # all an instrument reads
                 m = series.pop("metrics")
                 result = Result.of(system, series, solver="fast", accumulated=dict(m))
                 if signals is not None:

@@ -61,8 +61,14 @@ def program() -> None:
             raise
         print("interrupted", file=sys.stderr)
         _die_by_sigint()
-    code = main(program=True)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the work is done: a late Ctrl-C changes nothing now
+    try:
+        code = main(program=True)
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # the work is done: a late Ctrl-C changes nothing now
+    except BaseException as e:  # Ctrl-C outside main's own answer to it (its first lines, before its handler)
+        if not from_ctrl_c(e):
+            raise
+        print("interrupted", file=sys.stderr)
+        _die_by_sigint()
     if code == INTERRUPTED:
         _die_by_sigint()
     sys.exit(code)

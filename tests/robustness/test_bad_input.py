@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+import signal
 import subprocess
 import sys
 
@@ -234,6 +235,22 @@ def test_ctrl_c_wrapped_in_another_error_is_an_interrupt(monkeypatch, capsys):
     monkeypatch.setattr(wheelflat.solver, "solve_system", unrelated)
     assert main(["run", "--solver", "reference"]) == 1
     assert "internal error: RuntimeError: boom" in capsys.readouterr().err
+
+
+def test_ctrl_c_before_the_command_line_answers_it_ends_the_program_interrupted():
+    """Ctrl-C that lands after the command line has loaded but before its own handler is in place (its first
+    lines: once in 200 interrupted sweeps it printed a traceback) ends the program as any Ctrl-C does: one
+    `interrupted` line, by SIGINT, no traceback."""
+    code = (
+        "import sys, wheelflat.cli as cli\n"
+        "def early(args):\n    raise KeyboardInterrupt\n"
+        "cli._refuse_odd_numbers = early\n"
+        "sys.argv = ['wheelflat', 'run']\n"
+        "from wheelflat.__main__ import program\nprogram()\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == -signal.SIGINT and "Traceback" not in proc.stderr, proc.stderr
+    assert proc.stderr.strip().splitlines() == ["interrupted"]
 
 
 def test_warnings_go_to_stderr_not_into_json():

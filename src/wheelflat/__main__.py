@@ -56,15 +56,12 @@ def program() -> None:
     signal.signal(signal.SIGTERM, lambda signum, frame: os.kill(os.getpid(), signal.SIGINT))
     try:
         from .cli import main
-    except BaseException as e:  # Ctrl-C while the command line loads, bare or wrapped (_signals.from_ctrl_c)
-        if not from_ctrl_c(e):
-            raise
-        print("interrupted", file=sys.stderr)
-        _die_by_sigint()
-    try:
+
         code = main(program=True)
         signal.signal(signal.SIGINT, signal.SIG_IGN)  # the work is done: a late Ctrl-C changes nothing now
-    except BaseException as e:  # Ctrl-C outside main's own answer to it (its first lines, before its handler)
+    except BaseException as e:
+        # Ctrl-C outside main's own answer to it: while the command line loads (bare, or wrapped,
+        # _signals.from_ctrl_c) or in main's first lines, before its handler
         if not from_ctrl_c(e):
             raise
         print("interrupted", file=sys.stderr)

@@ -91,10 +91,9 @@ class SplitKernels:
     def near_single(self) -> NDArray:
         """The near weights in single precision (float32), for the readings of :func:`side_readings` made in it;
         kept for the next runs."""
-        kept = self.__dict__.setdefault("_near_single", [])  # not a field: not compared, not stored
-        if not kept:
-            kept.append(self.near.astype(np.float32))  # 3.6 MB at the default dt
-        return np.asarray(kept[0])
+        if "_near_single" not in self.__dict__:  # not a field: not compared, not stored
+            self.__dict__["_near_single"] = self.near.astype(np.float32)  # 3.6 MB at the default dt
+        return np.asarray(self.__dict__["_near_single"])
 
     def differences(self, rows: int, apart: int, single: bool = False) -> tuple[NDArray, NDArray]:
         """The near weights and tail coefficients of the differences of rows ``apart`` rows apart within each
@@ -113,8 +112,8 @@ class SplitKernels:
         near, coefficients = kept[rows, apart]
         if single:
             if (rows, apart, "single") not in kept:
-                kept[rows, apart, "single"] = (near.astype(np.float32), coefficients)
-            near = kept[rows, apart, "single"][0]
+                kept[rows, apart, "single"] = near.astype(np.float32)
+            near = kept[rows, apart, "single"]
         return near, coefficients
 
     def __getstate__(self) -> dict[str, Any]:

@@ -28,13 +28,7 @@ def steady_rows(track: Track, speed: float, offsets: NDArray, quantity: str, loa
     each row the distances one point passes (any distances are read right; evenly stepped ones fast): what
     :func:`wheelflat.track_response.steady_response` gives, in the unit of :data:`wheelflat.track.RESPONSES`
     times N."""
-    from .track import check_offsets
-
-    d = np.ascontiguousarray(np.atleast_2d(np.asarray(offsets, dtype=float)))
-    check_offsets(d, quantity)
-    out = np.empty(d.shape)
-    _residue_rows(*_poles(track, float(speed), quantity), d, load, out)
-    return out.reshape(np.shape(offsets))
+    return _steady(track, speed, offsets, quantity, load, 0.0)
 
 
 def steady_differences(
@@ -45,12 +39,17 @@ def steady_differences(
     load, each pole's exponential at the first distance times its residue less the same at the second is one
     term, ``Res (1 - exp(i r apart)) exp(i r d)``; where the load is between them, the second is read alone
     by its own exponentials. A distance of the second at 0 m reads the shear just ahead of the load."""
+    return _steady(track, speed, offsets, quantity, load, float(apart))
+
+
+def _steady(track: Track, speed: float, offsets: NDArray, quantity: str, load: float, apart: float) -> NDArray:
+    """:func:`steady_rows` (``apart`` = 0) or :func:`steady_differences`."""
     from .track import check_offsets
 
     d = np.ascontiguousarray(np.atleast_2d(np.asarray(offsets, dtype=float)))
     check_offsets(d, quantity)
     out = np.empty(d.shape)
-    _residue_rows(*_poles(track, float(speed), quantity), d, load, out, float(apart))
+    _residue_rows(*_poles(track, float(speed), quantity), d, load, out, apart)
     return out.reshape(np.shape(offsets))
 
 

@@ -249,29 +249,25 @@ def named_series(system: System, raw: dict[str, Any]) -> dict[str, Any]:
     def per_wheel(block: np.ndarray) -> np.ndarray:
         return block[0] if nw == 1 else block
 
-    if "z" not in raw:  # a march that kept the forces and accelerations only (march_fast's forces_only)
-        out |= {"Q": per_wheel(raw["Q"]), "dQ": per_wheel(raw["dQ"]), "aw": per_wheel(raw["a"][veh.wheel_dof])}
-        if nw > 1:
-            out["ac_axle"] = veh.observed[:nw] @ raw["a"]
-        if "metrics" in raw:
-            out["metrics"] = raw["metrics"]
-        return out
     for key in ("Q", "dQ", "rail", "r"):
-        out[key] = per_wheel(raw[key])
+        if key in raw:  # a march that kept the forces and accelerations only (march_fast's forces_only) has Q, dQ
+            out[key] = per_wheel(raw[key])
     for key, name in (("z", "zw"), ("v", "vw"), ("a", "aw")):
-        out[name] = per_wheel(raw[key][veh.wheel_dof])
-    for d, dof in enumerate(veh.dofs):
-        if d not in veh.wheel_dof:
-            v, a = _RATES.get(dof, ("v" + dof[1:], "a" + dof[1:]))
-            out[dof], out[v], out[a] = raw["z"][d], raw["v"][d], raw["a"][d]
-    elastic = veh.stiffness[:, None] * (veh.shape @ raw["z"])
-    blocks = {"friction": raw["friction"], "elastic": elastic, "stuck": raw["stuck"]}
-    for key, block in blocks.items():
-        if veh.n_elements == nw:
-            out[key] = per_wheel(block)
-        else:
-            for e in range(veh.n_elements):
-                out[f"{key}_{e + 1}"] = block[e]
+        if key in raw:
+            out[name] = per_wheel(raw[key][veh.wheel_dof])
+    if "z" in raw:  # every series kept: the body's coordinates and the suspension's elements
+        for d, dof in enumerate(veh.dofs):
+            if d not in veh.wheel_dof:
+                v, a = _RATES.get(dof, ("v" + dof[1:], "a" + dof[1:]))
+                out[dof], out[v], out[a] = raw["z"][d], raw["v"][d], raw["a"][d]
+        elastic = veh.stiffness[:, None] * (veh.shape @ raw["z"])
+        blocks = {"friction": raw["friction"], "elastic": elastic, "stuck": raw["stuck"]}
+        for key, block in blocks.items():
+            if veh.n_elements == nw:
+                out[key] = per_wheel(block)
+            else:
+                for e in range(veh.n_elements):
+                    out[f"{key}_{e + 1}"] = block[e]
     if nw > 1:
         out["ac_axle"] = veh.observed[:nw] @ raw["a"]
     if "metrics" in raw:

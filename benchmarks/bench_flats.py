@@ -22,11 +22,11 @@ import numpy as np
 
 import wheelflat
 from wheelflat import Flat
-from wheelflat.fast import march_fast
-from wheelflat.kernel import track_kernel
-from wheelflat.params import NewFlat, ProfileFlat, RoundedFlat, SolverSettings
-from wheelflat.scenario import Scenario
-from wheelflat.system import compile_system
+from wheelflat.model.scenario import Scenario
+from wheelflat.model.system import compile_system
+from wheelflat.params.parameters import NewFlat, ProfileFlat, RoundedFlat, SolverSettings
+from wheelflat.solve.fast import march_fast
+from wheelflat.track.kernel import track_kernel
 
 warnings.filterwarnings("ignore")
 R = 0.5  # the Esx wheel [m]
@@ -65,7 +65,7 @@ def best(fn, rounds: int = 5) -> float:
 
 def figure(path: str) -> None:
     """Peak contact force against speed for the new, rounded and paper flats (the README's figure)."""
-    from wheelflat.plots import _pyplot, save_figure
+    from wheelflat.outputs.plots import pyplot, save_figure
 
     speeds = np.arange(20.0, 121.0, 10.0)
     shown = {
@@ -75,7 +75,7 @@ def figure(path: str) -> None:
         "rounded 0.90 mm x 100 mm, raw": RoundedFlat.worn_from(0.06, 0.1, R, input="raw"),
         "the paper's 1 - cos flat, 0.2 mm x 60 mm, raw": Flat(),
     }
-    fig, ax = _pyplot().subplots(figsize=(7.5, 4.5))
+    fig, ax = pyplot().subplots(figsize=(7.5, 4.5))
     for label, flat in shown.items():
         peaks = [wheelflat.simulate(flat=flat, speed_kmh=v, metrics_only=True).metrics["contact_force_max_N"]
                  for v in speeds]  # fmt: skip

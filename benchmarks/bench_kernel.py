@@ -23,12 +23,12 @@ from pathlib import Path
 
 import numpy as np
 
-from wheelflat import kernel as K
 from wheelflat import presets
-from wheelflat import track as T
-from wheelflat.fast import solve_fast
-from wheelflat.params import Contact, Flat, SolverSettings, Track
-from wheelflat.solver import solve_reference, track_green_function
+from wheelflat.params.parameters import Contact, Flat, SolverSettings, Track
+from wheelflat.solve.fast import solve_fast
+from wheelflat.solve.reference import solve_reference, track_green_function
+from wheelflat.track import continuous as T
+from wheelflat.track import kernel as K
 
 sys.path.insert(0, str(Path(__file__).parent))  # run as a script or from elsewhere: its sibling
 from bench_solvers import median_time  # noqa: E402

@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 import wheelflat
-from wheelflat import track_points as TP
+from wheelflat.outputs import points as TP
 
 
 def main() -> None:

@@ -25,10 +25,10 @@ import warnings
 import numpy as np
 
 import wheelflat
-from wheelflat import kernel as K
 from wheelflat import presets
-from wheelflat.params import Contact, Flat, SolverSettings
-from wheelflat.solver import track_green_function, window_steps
+from wheelflat.params.parameters import Contact, Flat, SolverSettings
+from wheelflat.solve.reference import track_green_function, window_steps
+from wheelflat.track import kernel as K
 
 warnings.filterwarnings("ignore", message=".*friction_static.*")
 SPEEDS = np.arange(10.0, 121.0, 10.0)

@@ -44,11 +44,11 @@ from wheelflat.__main__ import program_environment
 
 program_environment()  # BLAS as the `wheelflat` program runs it; before numpy loads
 
-from wheelflat.cli import PROGRAM_START_METHOD  # noqa: E402
-from wheelflat.kernel import fit_kernel  # noqa: E402
+from wheelflat.cli.app import PROGRAM_START_METHOD  # noqa: E402
 from wheelflat.study.cases import CaseBuilder, case_key  # noqa: E402
-from wheelflat.sweep import batch_task, run_sweep  # noqa: E402
-from wheelflat.sweepspec import build_spec  # noqa: E402
+from wheelflat.study.spec import build_spec  # noqa: E402
+from wheelflat.study.sweep import batch_task, run_sweep  # noqa: E402
+from wheelflat.track.kernel import fit_kernel  # noqa: E402
 
 warnings.filterwarnings("ignore")
 

@@ -16,12 +16,12 @@ import time
 import warnings
 
 from wheelflat import presets
-from wheelflat.fast import fast_memory, march_fast
-from wheelflat.kernel import track_kernel
-from wheelflat.memory import TrackMemory
-from wheelflat.params import Contact, Flat, SolverSettings
-from wheelflat.scenario import Scenario
-from wheelflat.system import System, compile_system
+from wheelflat.model.scenario import Scenario
+from wheelflat.model.system import System, compile_system
+from wheelflat.params.parameters import Contact, Flat, SolverSettings
+from wheelflat.solve.fast import fast_memory, march_fast
+from wheelflat.track.kernel import track_kernel
+from wheelflat.track.memory import TrackMemory
 
 warnings.filterwarnings("ignore")
 

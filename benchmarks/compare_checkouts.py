@@ -7,7 +7,8 @@ relative), so that both time loops run in one process: each round times one metr
 with the old code and then with the new (linear and Hertz contact, 10 and 120 km/h, the preset track,
 kernels cached and loops compiled first), and the table gives each checkout's fastest round and median. The
 fastest of many interleaved rounds is what a noisy shared machine disturbs least. The fresh run is the wall
-time of ``python -m wheelflat run`` with a warm disk cache, old and new processes alternating.
+time of ``python -m wheelflat run`` with a warm disk cache, old and new processes alternating; the study the
+wall time of a 1,000-case ``wheelflat sweep`` (:data:`STUDY`, local workers), old and new by turns.
 """
 
 from __future__ import annotations
@@ -56,11 +57,28 @@ def fresh(src: Path, env: dict[str, str]) -> float:
     return time.perf_counter() - t0
 
 
+#: a 1,000-case study: 10 speeds x 10 depths x 5 lengths x 2 wagons, metrics only, the default workers
+STUDY = ["--speed", "30,40,50,60,70,80,90,100,110,120", "--flat-depth", "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0",
+         "--flat-length", "40,50,60,70,80", "--wagon", "esx-loaded,esx-empty"]  # fmt: skip
+
+
+def study(src: Path, env: dict[str, str]) -> float:
+    """Wall time of ``python -m wheelflat sweep`` of :data:`STUDY` from the checkout ``src``, into a new file."""
+    numba_cache = Path(env["WHEELFLAT_CACHE_DIR"]) / f"numba-{abs(hash(str(src.resolve())))}"
+    with tempfile.TemporaryDirectory() as tmp:
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "wheelflat", "sweep", "--out", str(Path(tmp) / "study.nc"), *STUDY],
+                       capture_output=True, check=True,
+                       env=dict(env, PYTHONPATH=str(src), NUMBA_CACHE_DIR=str(numba_cache)))  # fmt: skip
+        return time.perf_counter() - t0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--old", required=True, type=Path, help="the older checkout's src folder")
     ap.add_argument("--new", type=Path, default=Path(__file__).resolve().parent.parent / "src")
     ap.add_argument("--rounds", type=int, default=15)
+    ap.add_argument("--study-rounds", type=int, default=3, help="rounds of the 1,000-case study (0: none)")
     args = ap.parse_args()
     os.environ.setdefault("WHEELFLAT_CACHE_DIR", tempfile.mkdtemp(prefix="wheelflat-compare-"))
     warnings.filterwarnings("ignore")
@@ -70,13 +88,15 @@ def main() -> None:
     # the older package compiles under another module's name: it caches into a folder of its own, where it
     # cannot take the place of what that checkout caches when imported as wheelflat (which could not load it)
     # (each package's _jit reads the folder once, when its first compiled function is made: made here)
-    importlib.import_module("wheelflat._jit").cache_folder()
+    importlib.import_module("wheelflat._util.jit").cache_folder()
     before = os.environ.get("NUMBA_CACHE_DIR")
     os.environ["NUMBA_CACHE_DIR"] = tempfile.mkdtemp(prefix="wheelflat-compare-numba-")
     try:
         old = load_as("wheelflat_old", args.old / "wheelflat")
-        if (args.old / "wheelflat" / "_jit.py").is_file():
-            importlib.import_module("wheelflat_old._jit").cache_folder()
+        for jit in ("_util.jit", "_jit"):  # where the checkout keeps it: since the rooms (issue 28), before
+            if (args.old / "wheelflat" / (jit.replace(".", "/") + ".py")).is_file():
+                importlib.import_module(f"wheelflat_old.{jit}").cache_folder()
+                break
     finally:
         if before is None:
             del os.environ["NUMBA_CACHE_DIR"]
@@ -122,6 +142,14 @@ def main() -> None:
     o, n = min(walls["old"]), min(walls["new"])
     mo, mn = statistics.median(walls["old"]), statistics.median(walls["new"])
     print(f"{'fresh run [s]':18s} {o:9.2f} {n:9.2f} {n / o:8.3f} {mo:9.2f} {mn:9.2f} {mn / mo:8.3f}")
+    if args.study_rounds:
+        studies: dict[str, list[float]] = {"old": [], "new": []}
+        for _ in range(args.study_rounds):
+            for name, src in (("old", args.old), ("new", args.new)):
+                studies[name].append(study(src, env))
+        o, n = min(studies["old"]), min(studies["new"])
+        mo, mn = statistics.median(studies["old"]), statistics.median(studies["new"])
+        print(f"{'1,000 cases [s]':18s} {o:9.2f} {n:9.2f} {n / o:8.3f} {mo:9.2f} {mn:9.2f} {mn / mo:8.3f}")
 
 
 if __name__ == "__main__":

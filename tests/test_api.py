@@ -58,7 +58,7 @@ def test_plot_on_given_axes():
 
 
 def test_green_function_can_be_reused():
-    from wheelflat.solver import track_green_function
+    from wheelflat.solve.reference import track_green_function
 
     s = SolverSettings(revolutions=0.6)
     res = wheelflat.simulate(settings=s, solver="reference")

@@ -6,8 +6,8 @@ import pytest
 
 import wheelflat
 from wheelflat import presets
-from wheelflat.params import Contact, Flat, ParameterError
-from wheelflat.scenario import Scenario
+from wheelflat.model.scenario import Scenario
+from wheelflat.params.parameters import Contact, Flat, ParameterError
 
 
 def test_a_scenario_built_from_names_is_the_one_built_from_objects():

@@ -14,32 +14,43 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
+from ._util.version import __version__
 
 _EXPORTS = {
-    "Contact": "params",
-    "Flat": "params",
-    "NewFlat": "params",
-    "ParameterError": "params",
-    "ProfileFlat": "params",
-    "RoundedFlat": "params",
-    "SolverSettings": "params",
-    "Track": "params",
-    "Wagon": "params",
-    "Result": "results",
-    "Scenario": "scenario",
+    "Contact": "params.parameters",
+    "Flat": "params.parameters",
+    "NewFlat": "params.parameters",
+    "ParameterError": "params.parameters",
+    "ProfileFlat": "params.parameters",
+    "RoundedFlat": "params.parameters",
+    "SolverSettings": "params.parameters",
+    "Track": "params.parameters",
+    "Wagon": "params.parameters",
+    "Result": "outputs.result",
+    "Scenario": "model.scenario",
     "simulate": "api",
     "simulate_scenario": "api",
 }
 #: submodules that the documentation uses as ``wheelflat.NAME.function(...)``
-_SUBMODULES = ("presets", "metrics", "registry")
+_SUBMODULES = {"presets": "params.presets", "metrics": "model.metrics", "registry": "params.registry"}
 
 if TYPE_CHECKING:
-    from . import metrics, presets, registry
     from .api import simulate, simulate_scenario
-    from .params import Contact, Flat, NewFlat, ParameterError, ProfileFlat, RoundedFlat, SolverSettings, Track, Wagon
-    from .results import Result
-    from .scenario import Scenario
+    from .model import metrics
+    from .model.scenario import Scenario
+    from .outputs.result import Result
+    from .params import presets, registry
+    from .params.parameters import (
+        Contact,
+        Flat,
+        NewFlat,
+        ParameterError,
+        ProfileFlat,
+        RoundedFlat,
+        SolverSettings,
+        Track,
+        Wagon,
+    )
 
 __all__ = [
     "Contact",
@@ -66,7 +77,7 @@ def __getattr__(name: str) -> Any:
     if name in _EXPORTS:
         return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
     if name in _SUBMODULES:
-        return importlib.import_module(f".{name}", __name__)
+        return importlib.import_module(f".{_SUBMODULES[name]}", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

@@ -11,7 +11,7 @@ import os
 import signal
 import sys
 
-from ._signals import INTERRUPTED, from_ctrl_c
+from ._util.signals import INTERRUPTED, from_ctrl_c
 
 
 def _die_by_sigint() -> None:
@@ -24,7 +24,7 @@ def _die_by_sigint() -> None:
 
 def _unraisable(info: "sys.UnraisableHookArgs") -> None:
     # Ctrl-C that lands in a garbage-collector callback or finaliser is dropped by Python, which prints
-    # a traceback; the sweep notices it at its next check instead (wheelflat._signals.interrupts_checked)
+    # a traceback; the sweep notices it at its next check instead (wheelflat._util.signals.interrupts_checked)
     if info.exc_type is not KeyboardInterrupt:
         sys.__unraisablehook__(info)
 
@@ -38,7 +38,7 @@ def program_environment() -> None:
     """Run BLAS single-threaded in this process; to be called before numpy loads.
 
     wheelflat's matrices are small (the track kernel fits run single-threaded anyway, see
-    :func:`wheelflat.kernel.fit_kernel`). The reason is the sweep's workers, which the program forks on
+    :func:`wheelflat.track.kernel.fit_kernel`). The reason is the sweep's workers, which the program forks on
     Linux: they inherit numpy's BLAS as it is, not Dask's environment, and an OpenBLAS that started
     with more than one thread starts its threads again in each forked worker at the first thread
     setting, threads that busy-wait a while before they sleep: CPU taken from every worker, and a

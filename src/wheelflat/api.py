@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from . import solver as _reference
-from .params import AnyFlat, Contact, ParameterError, SolverSettings, Track, Wagon
-from .rail import AnyRailDefect
-from .results import Result
-from .scenario import Scenario, _expect, running_speed
-from .system import compile_system
-from .track import GreenFunction
+from .inputs.rail import AnyRailDefect
+from .model.scenario import Scenario, expect_type, running_speed
+from .model.system import System, compile_system
+from .outputs.result import Result
+from .params.parameters import AnyFlat, Contact, ParameterError, SolverSettings, Track, Wagon
+from .solve import reference as _reference
+from .track.continuous import GreenFunction
 
 __all__ = ["SOLVERS", "running_speed", "simulate", "simulate_scenario"]
 
@@ -43,7 +43,7 @@ def simulate(
     speed_kmh : the running speed in km/h instead of ``speed`` [km/h]
     flat : the flat, default ``Flat()``: the paper's, depth 0.2 mm, length 60 mm; or ``NewFlat(length=...)``,
         a chord as a wheel slide leaves it (its depth set by the wheel); ``RoundedFlat(depth=..., length=...)``,
-        a worn one; ``ProfileFlat`` (a measured wheel, :func:`wheelflat.profile_csv.read_profile`); each with
+        a worn one; ``ProfileFlat`` (a measured wheel, :func:`wheelflat.inputs.profile_csv.read_profile`); each with
         ``input="raw"`` or ``"trajectory"`` (the wheel centre's path over it, the default of every shape but
         the paper's) and, but the profile, an ``angle`` [rad] at which it meets the rail (default pi); or a
         list of flats on the wheel, the metrics' impacts the first one's
@@ -53,7 +53,7 @@ def simulate(
         direct solver that the fast one is tested against)
     metrics_only : keep only the metrics, not the time series (fast solver; memory independent of the window)
     green : for the reference solver, a precomputed Green's function for this (track, speed, dt)
-    rail : rail defects at their track positions (:mod:`wheelflat.rail`; x = 0 where the flat's centre first
+    rail : rail defects at their track positions (:mod:`wheelflat.inputs.rail`; x = 0 where the flat's centre first
         meets the rail), their inputs adding to the flat's
 
     Returns
@@ -71,7 +71,7 @@ def simulate(
         raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
     scenario = Scenario.build(wagon=wagon, track=track, contact=contact, flat=flat, speed=speed, speed_kmh=speed_kmh,
                               rail=rail)  # fmt: skip
-    _expect("settings", settings, (SolverSettings, type(None)), "a SolverSettings")
+    expect_type("settings", settings, (SolverSettings, type(None)), "a SolverSettings")
     s = SolverSettings() if settings is None else settings
     if dt is not None:
         s = s.replace(dt=dt)
@@ -88,13 +88,24 @@ def simulate_scenario(
     metrics_only: bool = False,
     green: GreenFunction | None = None,
 ) -> Result:
-    """Simulate a built :class:`wheelflat.scenario.Scenario` with these settings (see :func:`simulate`)."""
-    _expect("metrics_only", metrics_only, (bool,), "True or False")
+    """Simulate a built :class:`wheelflat.model.scenario.Scenario` with these settings (see :func:`simulate`)."""
+    expect_type("metrics_only", metrics_only, (bool,), "True or False")
     if solver not in SOLVERS:
         raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
-    system = compile_system(scenario, settings)
+    return simulate_system(compile_system(scenario, settings), solver=solver, metrics_only=metrics_only, green=green)
+
+
+def simulate_system(
+    system: System, *, solver: str = "fast", metrics_only: bool = False, green: GreenFunction | None = None
+) -> Result:
+    """March a compiled system (:func:`wheelflat.model.system.compile_system`) with ``solver`` and wrap it as a
+    :class:`Result`: for a caller that compiled it already (the command line, which checks and announces the run
+    from it first), so that it is compiled once (see :func:`simulate`)."""
+    expect_type("metrics_only", metrics_only, (bool,), "True or False")
+    if solver not in SOLVERS:
+        raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
     if solver == "fast":
-        from .fast import solve_system
+        from .solve.fast import solve_system
 
         if green is not None:
             raise ParameterError("green= is for solver='reference'; the fast solver caches its own track kernel")

@@ -8,7 +8,8 @@ import pytest
 
 import wheelflat
 from wheelflat import Flat, presets
-from wheelflat.metrics import METRICS, WINDOW_TOLERANCE, Passages
+from wheelflat.inputs.passages import Passages
+from wheelflat.model.metrics import METRICS, WINDOW_TOLERANCE
 
 
 def _runs_of(mask: np.ndarray) -> list[int]:

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import wheelflat
-from wheelflat.contact import static_deflection
-from wheelflat.params import Contact, Flat
+from wheelflat.model.contact import static_deflection
+from wheelflat.params.parameters import Contact, Flat
 
 SOLVERS = ["reference", "fast"]
 
@@ -52,8 +52,8 @@ def test_momentum_balance_of_the_wagon(solver):
 def test_rail_displacement_is_green_convolution_of_the_force():
     # The stored rail displacement equals an independent np.convolve of the force with the weights:
     # the reference solver's truncated Green's function, and the fast solver's recursive kernel.
-    from wheelflat.kernel import track_kernel
-    from wheelflat.solver import track_green_function
+    from wheelflat.solve.reference import track_green_function
+    from wheelflat.track.kernel import track_kernel
 
     ref = wheelflat.simulate(revolutions=0.6, solver="reference")
     G = track_green_function(ref.track, ref.speed, ref.settings)

@@ -241,7 +241,7 @@ def test_run_json_has_the_rail_bending_moment_and_seat_load_under_the_wheels(cap
     # and dynamic response, track_response.rail_moment_under_wheels), each wheel's in `wheels`; a metrics-only run
     # keeps no series to make it from and says null
     import wheelflat
-    from wheelflat.track_response import rail_moment_under_wheels, rail_seat_load_under_wheels
+    from wheelflat.outputs.under_wheels import rail_moment_under_wheels, rail_seat_load_under_wheels
 
     assert main(["run", "--speed", "120", "--revolutions", "0.6", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
@@ -262,7 +262,7 @@ def test_run_at_points_gives_each_points_largest_readings(capsys):
     # each the largest of track_points.point_histories (the shear's in magnitude, the seat load the pad force
     # times the sleeper spacing); the text output has a line per point
     import wheelflat
-    from wheelflat.track_points import point_histories
+    from wheelflat.outputs.points import point_histories
 
     args = ["run", "--speed", "120", "--revolutions", "1", "--at", "0,0.3,1.2"]
     assert main([*args, "--json"]) == 0
@@ -302,7 +302,7 @@ def test_run_axlebox_cutoff_gives_the_accelerometers_largest_reading(capsys):
     # issue 16: `run --axlebox-cutoff 2000 --json` adds axlebox_acceleration_max_m_s2 (and each wheel's), the
     # wheel's acceleration through sensors.axlebox_acceleration; a cut-off above the Nyquist frequency is refused
     import wheelflat
-    from wheelflat.sensors import axlebox_acceleration
+    from wheelflat.outputs.sensors import axlebox_acceleration
 
     assert main(["run", "--revolutions", "1", "--axlebox-cutoff", "2000", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
@@ -319,7 +319,7 @@ def test_run_rail_cutoff_gives_each_points_accelerometer(capsys):
     # issue 16: accelerometers on the rail at the --at points (sensors.rail_acceleration); --rail-cutoff without
     # --at is refused
     import wheelflat
-    from wheelflat.sensors import rail_acceleration
+    from wheelflat.outputs.sensors import rail_acceleration
 
     assert main(["run", "--revolutions", "1", "--at", "0,1", "--rail-cutoff", "3000", "--json"]) == 0
     points = json.loads(capsys.readouterr().out)["points"]
@@ -337,7 +337,7 @@ def test_run_sleepers_gives_each_points_sleeper_and_ballast(tmp_path, capsys):
     import xarray as xr
 
     import wheelflat
-    from wheelflat.track_points import SLEEPER_QUANTITIES, point_histories
+    from wheelflat.outputs.points import SLEEPER_QUANTITIES, point_histories
 
     args = ["run", "--revolutions", "1", "--at", "0,1", "--sleepers", "--out", str(tmp_path), "--json"]
     assert main(args) == 0
@@ -360,7 +360,7 @@ def test_run_wild_gives_the_detectors_estimates(capsys):
     # issue 16: `run --wild X0 --wild-cribs N --json` adds `wild` (sensors.wild): the cribs, the calibration and
     # each wheel's estimates, peak and mean; a detector beyond the window is refused in one line
     import wheelflat
-    from wheelflat.sensors import wild
+    from wheelflat.outputs.sensors import wild
 
     assert main(["run", "--revolutions", "1", "--wild", "-0.6", "--wild-cribs", "4", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)["wild"]
@@ -380,7 +380,7 @@ def test_run_sensors_sample_at_the_signal_rate(tmp_path, capsys):
     import xarray as xr
 
     import wheelflat
-    from wheelflat.sensors import axlebox_acceleration, rail_acceleration, wild, wild_readings
+    from wheelflat.outputs.sensors import axlebox_acceleration, rail_acceleration, wild, wild_readings
 
     args = ["run", "--revolutions", "1", "--at", "0,1", "--rail-cutoff", "3000", "--axlebox-cutoff", "2000",
             "--wild", "-0.6", "--signal-rate", "25000", "--out", str(tmp_path), "--json"]  # fmt: skip

@@ -37,18 +37,18 @@ def test_version_and_debug_after_the_subcommand(capsys):
 
 
 def test_debug_after_the_subcommand_shows_the_traceback(monkeypatch, capsys):
-    import wheelflat.solver
+    import wheelflat.solve.reference
 
     def boom(*args, **kw):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(wheelflat.solver, "solve_system", boom)
+    monkeypatch.setattr(wheelflat.solve.reference, "solve_system", boom)
     assert main(["run", "--solver", "reference", "--debug"]) == 1
     assert "Traceback" in capsys.readouterr().err
 
 
 def test_one_name_per_quantity(tmp_path, capsys):
-    from wheelflat.metrics import METRICS, study_variable
+    from wheelflat.model.metrics import METRICS, study_variable
 
     # every metric of run --json is a study variable of the same meaning and unit, or the study's speed axis
     assert main(["run", "--json", "--revolutions", "0.6"]) == 0
@@ -96,7 +96,7 @@ def test_the_papers_preset_does_not_warn_a_users_pair_does(recwarn):
 
 
 def test_reproduce_does_not_warn_about_the_presets():
-    proc = subprocess.run([sys.executable, "-c", "import wheelflat.checks as c, wheelflat as w\n"
+    proc = subprocess.run([sys.executable, "-c", "import wheelflat.model.system as c, wheelflat as w\n"
                            "from wheelflat import presets\n"
                            "c.check_run(presets.wagon('esx-empty'), presets.track('ballasted-concrete'), "
                            "w.Contact(), w.Flat(), 20.0, w.SolverSettings())"],
@@ -108,9 +108,9 @@ def test_csv_is_opt_in_and_large_files_are_announced(tmp_path, monkeypatch, caps
     assert main(["run", "--revolutions", "0.6", "--out", str(tmp_path / "a")]) == 0
     assert sorted(p.name for p in (tmp_path / "a").iterdir()) == ["run.json", "run.nc"]
     assert "--csv needs --out" in (main(["run", "--csv"]), capsys.readouterr().err)[1]
-    import wheelflat.results
+    import wheelflat.outputs.result
 
-    monkeypatch.setattr(wheelflat.results, "LARGE_FILE", 1e5)  # 0.6 rev is 11,000 rows: about 2.5 MB of CSV
+    monkeypatch.setattr(wheelflat.outputs.result, "LARGE_FILE", 1e5)  # 0.6 rev is 11,000 rows: about 2.5 MB of CSV
     with pytest.warns(UserWarning, match=r"run.csv will take about \d+ MB"):
         wheelflat.simulate(revolutions=0.6).save(tmp_path / "b", csv=True)
 
@@ -151,7 +151,7 @@ def _study(values: dict[str, list], metric_shape_fn=None) -> xr.Dataset:
 
 
 def test_plot_any_axis_with_threshold_and_title():
-    from wheelflat.plots import study_figures
+    from wheelflat.study.plots import study_figures
 
     ds = _study({"wagon": ["esx-loaded", "esx-empty"], "speed": [40.0, 80.0, 120.0], "flat_depth": [0.2, 0.4, 0.8]})
     figs = dict(study_figures(ds, metrics=["contact_force_max_N"], x="flat_depth", thresholds=[150.0]))
@@ -166,7 +166,7 @@ def test_plot_any_axis_with_threshold_and_title():
 
 
 def test_plot_keeps_a_key_past_12_curves():
-    from wheelflat.plots import study_figures
+    from wheelflat.study.plots import study_figures
 
     many = {"speed": [40.0, 80.0], "wagon_suspension_stiffness": list(np.linspace(1e6, 3e6, 20))}
     fig = dict(study_figures(_study(many)))["contact_force_max_vs_speed"]
@@ -178,7 +178,7 @@ def test_plot_keeps_a_key_past_12_curves():
 
 
 def test_heat_map_labels_categories_and_gives_uneven_values_equal_cells():
-    from wheelflat.plots import study_figures
+    from wheelflat.study.plots import study_figures
 
     ds = _study({"wagon": ["esx-loaded", "esx-empty"], "flat_depth": [0.1, 0.2, 0.6, 1.0]})
     fig = dict(study_figures(ds, x="flat_depth"))["contact_force_max_map"]

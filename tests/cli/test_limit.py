@@ -9,8 +9,8 @@ import pytest
 
 import wheelflat
 from wheelflat.cli import main
-from wheelflat.limit import speed_limit
-from wheelflat.scenario import Scenario
+from wheelflat.model.scenario import Scenario
+from wheelflat.study.limit import speed_limit
 
 
 def test_the_limit_is_below_the_threshold_and_a_resolution_above_it_is_not():

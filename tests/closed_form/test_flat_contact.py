@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wheelflat.contact import contact_force, linear_stiffness, static_deflection
-from wheelflat.flat import first_contact_time, flat_excitation, flat_profile
-from wheelflat.params import Contact, Flat
+from wheelflat.inputs.flat import first_contact_time, flat_excitation, flat_profile
+from wheelflat.model.contact import contact_force, linear_stiffness, static_deflection
+from wheelflat.params.parameters import Contact, Flat
 
 
 def test_time_form_equals_profile_form():

@@ -14,8 +14,8 @@ import pytest
 
 import wheelflat
 from wheelflat import presets
-from wheelflat.params import ParameterError
-from wheelflat.vehicle import VehicleState, commit_sliders, forces, quarter_wagon
+from wheelflat.model.vehicle import VehicleState, commit_sliders, forces, quarter_wagon
+from wheelflat.params.parameters import ParameterError
 
 
 def _loop_closed_form(u: np.ndarray, descending: np.ndarray, U: float, ks: float, mu: float, W: float, k: float):

@@ -1,4 +1,4 @@
-"""The instruments' low-pass (wheelflat.lowpass) against scipy.signal's design and filter, an independent
+"""The instruments' low-pass (wheelflat.outputs.lowpass) against scipy.signal's design and filter, an independent
 implementation of the same Butterworth filter (butter, sosfilt), for every order the instruments accept and
 cut-offs from 1 % to 45 % of the rate."""
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.signal import butter, sosfilt, sosfreqz
 
-from wheelflat.lowpass import butterworth_sections, lowpass
+from wheelflat.outputs.lowpass import butterworth_sections, lowpass
 
 
 @pytest.mark.parametrize("order", range(1, 11))

@@ -16,9 +16,9 @@ import pytest
 
 import wheelflat
 from wheelflat import presets
-from wheelflat.params import Flat, ParameterError
-from wheelflat.track_points import point_histories
-from wheelflat.track_response import rail_stress
+from wheelflat.outputs.points import point_histories
+from wheelflat.params.parameters import Flat, ParameterError
+from wheelflat.track.response import rail_stress
 
 TRACK = presets.track("ballasted-concrete")
 

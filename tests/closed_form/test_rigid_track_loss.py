@@ -29,10 +29,10 @@ import pytest
 
 import wheelflat as wf
 from wheelflat import Contact, Flat, NewFlat, SolverSettings
-from wheelflat.fast import march_fast
-from wheelflat.memory import TrackMemory
-from wheelflat.scenario import Scenario
-from wheelflat.system import compile_system
+from wheelflat.model.scenario import Scenario
+from wheelflat.model.system import compile_system
+from wheelflat.solve.fast import march_fast
+from wheelflat.track.memory import TrackMemory
 
 WAGON = wf.presets.wagon("esx-loaded").replace(friction_static=0.0, friction_kinetic=0.0)
 TRACK = wf.presets.track("ballasted-concrete")

@@ -8,7 +8,7 @@ import pytest
 
 import wheelflat
 from wheelflat import ParameterError
-from wheelflat.sensors import axlebox_acceleration, band_limited
+from wheelflat.outputs.sensors import axlebox_acceleration, band_limited
 
 
 @pytest.mark.parametrize("ratio", [0.1, 0.5, 1.0, 2.0, 4.0])
@@ -62,8 +62,8 @@ def test_the_wild_detector_is_calibrated_with_a_slow_load():
     the speed's own effect on the rail's shear). Its calibration is Hetenyi's at rest, 2 / (1 + e^(-beta g)
     cos(beta g)) = 1.2116 for bridges 0.3 m apart: the smeared support between the bridges carries 17.5 % of a
     static load there."""
-    from wheelflat.params import Flat
-    from wheelflat.sensors import wild
+    from wheelflat.outputs.sensors import wild
+    from wheelflat.params.parameters import Flat
 
     r = wheelflat.simulate(speed_kmh=10, revolutions=2.0, flat=Flat(depth=0.0))
     reading = wild(r, first_crib=-0.6, cribs=4)
@@ -84,8 +84,8 @@ def test_the_wild_detector_under_reads_a_short_impact_and_why():
     accelerates the rail between the bridges (7 kN, 4 % of the force) and works the pads' damping."""
     from scipy.integrate import simpson
 
-    from wheelflat import track_points as TP
-    from wheelflat.sensors import wild
+    from wheelflat.outputs import points as TP
+    from wheelflat.outputs.sensors import wild
 
     r = wheelflat.simulate(speed_kmh=120, revolutions=1.0)
     reading = wild(r, first_crib=0.0, cribs=1)
@@ -111,7 +111,7 @@ def test_the_wild_detector_under_reads_a_short_impact_and_why():
     ],
 )
 def test_bad_detectors_are_one_line_errors(kwargs, needle):
-    from wheelflat.sensors import wild
+    from wheelflat.outputs.sensors import wild
 
     r = wheelflat.simulate(speed_kmh=120, revolutions=1.0)
     with pytest.raises(ParameterError, match=needle):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.signal import find_peaks
 
-from wheelflat import track as T
+from wheelflat.track import continuous as T
 
 
 def winkler_moving_load(EI: float, kf: float, m: float, V: float) -> float:

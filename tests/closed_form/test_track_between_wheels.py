@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wheelflat import track as T
+from wheelflat.track import continuous as T
 
 
 def hetenyi(track, x: float) -> float:

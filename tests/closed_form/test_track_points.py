@@ -9,11 +9,12 @@ import pytest
 
 import wheelflat
 from wheelflat import ParameterError, presets
-from wheelflat import track as T
-from wheelflat import track_points as TP
-from wheelflat.kernel import kernel_settings
-from wheelflat.params import Flat
-from wheelflat.track_response import steady_response, under_wheels
+from wheelflat.outputs import points as TP
+from wheelflat.outputs.under_wheels import under_wheels
+from wheelflat.params.parameters import Flat
+from wheelflat.track import continuous as T
+from wheelflat.track.kernel import kernel_settings
+from wheelflat.track.response import steady_response
 
 TRACK = presets.track("ballasted-concrete")
 V = 120 / 3.6
@@ -173,7 +174,7 @@ def test_the_rail_accelerometer_reads_the_second_rate_of_the_displacement(run):
     distances leaves kinks that the difference turns into spikes, which the filter removes), at the impact
     (about 1200 m/s^2 at x = 0) and away from it. Without a flat the static loads' part alone: V^2 w'' of the
     moving-frame shape, -V^2 M / EI (1e-12)."""
-    from wheelflat.sensors import band_limited
+    from wheelflat.outputs.sensors import band_limited
 
     x0 = [0.0, 0.3, 1.0]
     h = TP.point_histories(run, x0, ("displacement", "acceleration"))

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from wheelflat import ParameterError, presets
-from wheelflat.track_response import static_loads_response, steady_response
+from wheelflat.track.response import static_loads_response, steady_response
 
 TRACK = presets.track("ballasted-concrete")
 P = 100e3  # a wheel's static load [N]
@@ -145,7 +145,7 @@ def test_the_moment_kernel_is_the_moment_receptance_in_time(speed_kmh):
     moment under a constant load, to 1e-6 (measured 5e-9; without the part beyond k_max it would be 0.5 % off);
     their Fourier transform is the moment receptance within the hat interpolation's (Omega dt)^2 / 12 = 1.6e-4
     at 700 Hz, as the displacement's is (test_track.py)."""
-    from wheelflat import track as T
+    from wheelflat.track import continuous as T
 
     V = speed_kmh / 3.6
     G = T.green_function(TRACK, V, 1e-5, quantity="moment")
@@ -182,7 +182,7 @@ def test_every_kernel_is_its_receptance_in_time(quantity, offset):
     (Omega dt)^2), at a distance from the load: under it the acceleration answers the force directly (1/m per
     wavenumber, a response that does not fall with the frequency), whose aliases in the sampled kernel make it
     7e-3 off at 700 Hz (2e-3 at 10 us)."""
-    from wheelflat import track as T
+    from wheelflat.track import continuous as T
 
     V, dt = 120 / 3.6, 2e-5
     G = T.green_function(TRACK, V, dt, memory=0.1, offset=offset, quantity=quantity)
@@ -204,8 +204,8 @@ def test_the_moment_under_the_wheel_is_its_static_part_plus_the_convolved_dynami
     plus 0.16 % from the speed); at any step it is that plus the direct convolution of the dynamic force with
     the moment kernel (the FFT convolution's round-off, 1e-9 of the peak); a metrics-only run is refused."""
     import wheelflat
-    from wheelflat.track import track_green_function
-    from wheelflat.track_response import rail_moment_under_wheels
+    from wheelflat.outputs.under_wheels import rail_moment_under_wheels
+    from wheelflat.track.continuous import track_green_function
 
     r = wheelflat.simulate(wagon="esx-loaded", speed_kmh=120, revolutions=0.6)
     M = rail_moment_under_wheels(r)
@@ -230,8 +230,8 @@ def test_the_rail_seat_load_under_the_wheel_is_the_pad_force_times_the_spacing()
     (pad and ballast in series carry the same force); it scales with a alone, and its dynamic part is the pad
     kernel's convolution (1e-9 of the peak)."""
     import wheelflat
-    from wheelflat.track import track_green_function
-    from wheelflat.track_response import rail_seat_load_under_wheels
+    from wheelflat.outputs.under_wheels import rail_seat_load_under_wheels
+    from wheelflat.track.continuous import track_green_function
 
     r = wheelflat.simulate(wagon="esx-loaded", speed_kmh=120, revolutions=0.6)
     S = rail_seat_load_under_wheels(r)

@@ -13,8 +13,8 @@ import pytest
 
 import wheelflat
 from wheelflat import presets
-from wheelflat.params import ParameterError, Wagon
-from wheelflat.vehicle import VehicleState, forces, quarter_wagon, step, two_axle_wagon
+from wheelflat.model.vehicle import VehicleState, forces, quarter_wagon, step, two_axle_wagon
+from wheelflat.params.parameters import ParameterError, Wagon
 
 WHEELBASE = 5.7  # [m], the test's choice: any length longer than the wheel's diameter
 

@@ -8,7 +8,7 @@ import warnings
 import numpy as np
 import pytest
 
-from wheelflat.vehicle import Vehicle, VehicleState, forces, quarter_wagon, step
+from wheelflat.model.vehicle import Vehicle, VehicleState, forces, quarter_wagon, step
 
 
 def free_oscillation(model: Vehicle, u0: float, dt: float, t_end: float):
@@ -111,8 +111,8 @@ def test_stick_limit_is_mu_times_suspension_load(loaded, factor, sticks):
 def test_mu_static_below_kinetic_is_warned_about(loaded, track):
     # docs/paper.md note 6: a pair the user sets is warned about; the presets' printed pair is documented in
     # their source instead (tests/cli/test_interfaces.py)
-    from wheelflat.checks import check_run
-    from wheelflat.params import Contact, Flat, SolverSettings
+    from wheelflat.model.system import check_run
+    from wheelflat.params.parameters import Contact, Flat, SolverSettings
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

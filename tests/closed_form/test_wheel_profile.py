@@ -11,8 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wheelflat import Flat, ParameterError
-from wheelflat.flat import flat_excitation
-from wheelflat.wheel_profile import (
+from wheelflat.inputs.flat import flat_excitation
+from wheelflat.inputs.wheel_profile import (
     WheelProfile,
     chord_sagitta,
     cosine_flat_profile,

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import wheelflat
-from wheelflat.params import Flat, SolverSettings
+from wheelflat.params.parameters import Flat, SolverSettings
 
 
 def _runs(wagon: str, speed_kmh: float, depth_mm: float, law: str, dts, solver: str = "reference"):

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 import wheelflat
-from wheelflat import kernel as K
-from wheelflat import track as T
-from wheelflat.metrics import METRICS
-from wheelflat.params import Contact, Flat, SolverSettings
+from wheelflat.model.metrics import METRICS
+from wheelflat.params.parameters import Contact, Flat, SolverSettings
+from wheelflat.track import continuous as T
+from wheelflat.track import kernel as K
 
 #: the speed sweep's speeds [km/h]: both sides of 54 km/h, where the loaded suspension starts to slip, every
 #: 10 km/h up to 60 (the reference's longest runs, and the slowest impacts), then every 20 km/h
@@ -42,7 +42,7 @@ def test_kernel_against_independent_track_results(track, speed_kmh):
 def sweep_greens():
     """The Green's function of each speed of the sweep, made once for both contact laws."""
     from wheelflat import presets
-    from wheelflat.solver import track_green_function
+    from wheelflat.solve.reference import track_green_function
 
     s = SolverSettings(revolutions=0.6)
     return s, {v: track_green_function(presets.track("ballasted-concrete"), v / 3.6, s) for v in SPEEDS}
@@ -120,8 +120,8 @@ def test_kernel_disk_cache_round_trip(track, tmp_path, monkeypatch):
 def test_a_kernel_for_another_speed_is_refused(track):
     # the kernel is the track's memory at one speed and time step: used at another it is silently wrong
     from wheelflat import presets
-    from wheelflat.fast import solve_fast
-    from wheelflat.params import ParameterError
+    from wheelflat.params.parameters import ParameterError
+    from wheelflat.solve.fast import solve_fast
 
     s = SolverSettings()
     kern = K.track_kernel(track, 60 / 3.6, s)

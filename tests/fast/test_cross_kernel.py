@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from wheelflat import presets
-from wheelflat.kernel import FREQUENCY_TARGET
-from wheelflat.kernel_cross import cross_kernel, cross_truth, fit_cross_kernel
-from wheelflat.params import SolverSettings
-from wheelflat.track import green_function, receptance
+from wheelflat.params.parameters import SolverSettings
+from wheelflat.track.continuous import green_function, receptance
+from wheelflat.track.cross_kernel import cross_kernel, cross_truth, fit_cross_kernel
+from wheelflat.track.kernel import FREQUENCY_TARGET
 
 
 @pytest.mark.parametrize("speed_kmh, offset", [(60.0, -5.7), (120.0, 2.0)])

@@ -1,6 +1,6 @@
 """The one engine: the compiled loops for any layout against the reference step, and several wheels as data.
 
-Truths: the reference solver (:mod:`wheelflat.solver` over :mod:`wheelflat.vehicle`), and the limiting
+Truths: the reference solver (:mod:`wheelflat.solve.reference` over :mod:`wheelflat.model.vehicle`), and the limiting
 case of two wagons that share nothing (no body, no element, no track memory between them), which must each
 move exactly as they do alone.
 """
@@ -14,13 +14,13 @@ import numpy as np
 import pytest
 
 from wheelflat import presets
-from wheelflat.fast import march_fast
-from wheelflat.memory import TrackMemory
-from wheelflat.params import Contact, Flat, SolverSettings
-from wheelflat.scenario import Scenario
-from wheelflat.solver import march_reference, track_green_function
-from wheelflat.system import Contacts, Inputs, System, compile_system, direct_memory
-from wheelflat.vehicle import Vehicle
+from wheelflat.model.scenario import Scenario
+from wheelflat.model.system import Contacts, Inputs, System, compile_system, direct_memory
+from wheelflat.model.vehicle import Vehicle
+from wheelflat.params.parameters import Contact, Flat, SolverSettings
+from wheelflat.solve.fast import march_fast
+from wheelflat.solve.reference import march_reference, track_green_function
+from wheelflat.track.memory import TrackMemory
 
 #: series of the same arithmetic in two copies (Python, numba) agree to rounding: 1e-12 of each series'
 #: scale leaves three orders of magnitude above the 1e-15 they differ by
@@ -130,7 +130,7 @@ def test_every_input_kind_is_the_reference_step(law):
     # the guard over the input kinds: two flats at their angles (sampled paths, one a chord's centre path) and
     # a dipped joint and a rail dip (paths along the track), every term summed in both copies of the step
     from wheelflat import NewFlat, RoundedFlat
-    from wheelflat.rail import DippedJoint, RailDip
+    from wheelflat.inputs.rail import DippedJoint, RailDip
 
     scenario = Scenario(presets.wagon("esx-empty"), presets.track("ballasted-concrete"), Contact(law=law),
                         NewFlat(length=0.05, angle=2.0), 60 / 3.6, more_flats=(RoundedFlat(angle=3.4),),
@@ -149,7 +149,7 @@ def test_the_quarter_loop_runs_a_sampled_path_as_the_reference_does(law):
     # a flat of another shape on the quarter wagon keeps the quarter loop (its path sampled once a case): the
     # same series as the reference and the array loop with the same memory, to rounding
     from wheelflat import NewFlat
-    from wheelflat.fast_quarter import is_quarter
+    from wheelflat.solve.quarter_loop import is_quarter
 
     scenario = Scenario(presets.wagon("esx-empty"), presets.track("ballasted-concrete"), Contact(law=law),
                         NewFlat(length=0.05), 60 / 3.6)  # fmt: skip
@@ -167,8 +167,8 @@ def test_the_stuck_set_solve_is_lapacks_answer_and_the_same_in_both_loops():
     runs in Python and the compiled loop compiles (vehicle.solve_small). Truth: LAPACK (numpy.linalg.solve)
     on random coupling matrices G = B M^-1 B^T of 2..6 elements, to 1e-12 relative (their condition
     numbers stay below ~1e3, so round-off is ~1e-13 at worst); the compiled twin gives bitwise the same."""
-    from wheelflat.fast_any import _solve_small
-    from wheelflat.vehicle import solve_small
+    from wheelflat.model.vehicle import solve_small
+    from wheelflat.solve.array_loop import _solve_small
 
     rng = np.random.default_rng(5)
     for n in range(2, 7):
@@ -193,8 +193,8 @@ def test_two_axle_wagon_coupled_through_the_rail_is_the_reference_step(law):
     # the array loop against the reference, to rounding. The cross weights' first one (lag 0) is set to 0,
     # as TrackMemory requires: it is checked to be below 1e-5 of the point's (5e-6 at 2 m: an Euler-Bernoulli
     # rail's bending waves have no top speed, so a force reaches any distance within the step, if faintly).
-    from wheelflat.track import green_function
-    from wheelflat.vehicle import two_axle_wagon
+    from wheelflat.model.vehicle import two_axle_wagon
+    from wheelflat.track.continuous import green_function
 
     q = _case("esx-empty", 0.6, law, 60.0)
     w, wheelbase = q.scenario.wagon, 2.0
@@ -300,7 +300,8 @@ def test_the_generated_loop_is_the_array_loops_step(wagon, law, speed_kmh, link,
     # given) runs its sliders. The stuck set's forces come from inverses made once instead of a solve each
     # step, the rest is the same arithmetic: rounding apart (SAME_ARITHMETIC), with the same stick-slip history
     # and each wheel's metrics
-    from wheelflat import fast, fast_layout
+    from wheelflat.solve import fast
+    from wheelflat.solve import layout_loop as fast_layout
 
     system, memory = _two_axle(wagon, law, speed_kmh, link, depth_mm)
     assert fast._loop(system, memory)[0] is fast_layout.loop_for(fast_layout.layout_of(system))
@@ -316,7 +317,8 @@ def test_the_generated_loop_is_the_array_loops_step(wagon, law, speed_kmh, link,
 
 def test_a_vehicle_the_generated_loops_do_not_take_runs_on_the_array_loop(monkeypatch):
     # more friction elements than fast_layout.MAX_ELEMENTS (its inverses grow as 2^elements): the array loop
-    from wheelflat import fast, fast_layout
+    from wheelflat.solve import fast
+    from wheelflat.solve import layout_loop as fast_layout
 
     system, memory = _two_axle("esx-empty-two-axle", "linear", 60.0)
     assert fast._loop(system, memory)[0] is not fast.march_any
@@ -329,7 +331,7 @@ def test_a_generated_loops_source_file_is_checked_when_loaded(tmp_path, monkeypa
     # the generated source lies in the compiled code's cache folder, named after its text; a file there whose
     # text is not the generated one (damaged, or left by another version) is written again before it is
     # imported, and one that holds the text is left as it is (numba keys its cache by the file's time)
-    from wheelflat import fast_layout
+    from wheelflat.solve import layout_loop as fast_layout
 
     monkeypatch.setattr(fast_layout, "cache_folder", lambda: str(tmp_path))
     text = "x = 1\n"

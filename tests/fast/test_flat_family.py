@@ -10,8 +10,8 @@ import pytest
 
 import wheelflat as wf
 from wheelflat import Flat, NewFlat, ParameterError, RoundedFlat
-from wheelflat.profile_csv import read_profile
-from wheelflat.wheel_profile import chord_sagitta
+from wheelflat.inputs.profile_csv import read_profile
+from wheelflat.params.geometry import chord_sagitta
 
 R = 0.5  # the Esx wheel [m]
 V_KMH = 80.0

@@ -12,13 +12,14 @@ import pytest
 
 import wheelflat
 from wheelflat import Flat, ParameterError
-from wheelflat.fast import march_fast
-from wheelflat.inputs import PATH, Inputs
-from wheelflat.kernel import track_kernel
-from wheelflat.params import NewFlat, SolverSettings
-from wheelflat.scenario import Scenario
-from wheelflat.system import PATH_SAMPLES, compile_system
-from wheelflat.wheel_profile import chord_sagitta, flat_arc, new_flat_centre_path
+from wheelflat.inputs.table import PATH, Inputs
+from wheelflat.inputs.wheel_profile import flat_arc, new_flat_centre_path
+from wheelflat.model.scenario import Scenario
+from wheelflat.model.system import PATH_SAMPLES, compile_system
+from wheelflat.params.geometry import chord_sagitta
+from wheelflat.params.parameters import NewFlat, SolverSettings
+from wheelflat.solve.fast import march_fast
+from wheelflat.track.kernel import track_kernel
 
 S = SolverSettings(revolutions=0.6)
 
@@ -83,7 +84,7 @@ def test_a_path_encoding_the_paper_flat_gives_the_paper_flat_s_result():
 
 
 def _raw_samples(system):
-    from wheelflat.wheel_profile import flat_profile_of
+    from wheelflat.inputs.wheel_profile import flat_profile_of
 
     p = system.inputs.params[0]
     xi = p[2] + p[3] * np.arange(int(p[4]))

@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 import wheelflat
-from wheelflat import kernel as K
 from wheelflat import presets
-from wheelflat import track as T
-from wheelflat.params import SolverSettings
+from wheelflat.params.parameters import SolverSettings
+from wheelflat.track import continuous as T
+from wheelflat.track import kernel as K
 
 # the cases the fit of KERNEL_VERSION 4 refused with "track kernel could not be fitted; use
 # solver='reference'" (issue 12, item 7): (track changes, speed [km/h], dt [s], carbody mass [kg])
@@ -110,9 +110,9 @@ def test_the_two_marches_agree_to_rounding_with_the_same_track_memory(law, wagon
     # the two copies of the time step (Python reference, numba fast), given the same track memory (the direct
     # weights as a kernel without a tail): every series to 1e-12 of its scale. Loaded at 20 km/h the
     # suspension sticks; empty at 60 km/h with a 0.6 mm flat it slips and the wheel leaves the rail.
-    from wheelflat.fast import solve_fast
-    from wheelflat.params import Contact, Flat
-    from wheelflat.solver import solve_reference, track_green_function
+    from wheelflat.params.parameters import Contact, Flat
+    from wheelflat.solve.fast import solve_fast
+    from wheelflat.solve.reference import solve_reference, track_green_function
 
     track, w = presets.track("ballasted-concrete"), presets.wagon(wagon)
     s = SolverSettings(revolutions=0.6, memory=0.02)

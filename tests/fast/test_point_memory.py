@@ -9,9 +9,9 @@ import pytest
 
 import wheelflat
 from wheelflat import ParameterError
-from wheelflat import track_points as TP
-from wheelflat.kernel import kernel_settings
-from wheelflat.point_memory import NEAR_SPAN, TAIL_TOLERANCE, split_kernels
+from wheelflat.outputs import points as TP
+from wheelflat.track.kernel import kernel_settings
+from wheelflat.track.point_kernels import NEAR_SPAN, TAIL_TOLERANCE, split_kernels
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +96,7 @@ def test_kernels_shorter_than_the_near_span_are_kept_whole():
 
 def test_fft_lengths_are_the_smallest_even_ones_with_factors_2_3_5():
     """track_response.fast_length against a search that factors every number from n up (an independent way)."""
-    from wheelflat.track_response import fast_length
+    from wheelflat.track.response import fast_length
 
     def smooth(m):
         for p in (2, 3, 5):

@@ -12,11 +12,11 @@ import pytest
 
 import wheelflat
 from wheelflat import ParameterError
-from wheelflat import track_points as TP
-from wheelflat.kernel import kernel_settings
-from wheelflat.point_memory import folded_convolutions
-from wheelflat.point_static import steady_differences, steady_rows
-from wheelflat.track_response import spectra_of, steady_response
+from wheelflat.outputs import points as TP
+from wheelflat.track.kernel import kernel_settings
+from wheelflat.track.point_kernels import folded_convolutions
+from wheelflat.track.point_static import steady_differences, steady_rows
+from wheelflat.track.response import spectra_of, steady_response
 
 
 @pytest.fixture(scope="module")

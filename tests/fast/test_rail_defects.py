@@ -10,7 +10,7 @@ import pytest
 
 import wheelflat as wf
 from wheelflat import Flat, ParameterError
-from wheelflat.rail import DIP_SAMPLES, DippedJoint, RailDip, parse_rail_defect
+from wheelflat.inputs.rail import DIP_SAMPLES, DippedJoint, RailDip, parse_rail_defect
 
 R = 0.5
 
@@ -68,7 +68,7 @@ def test_a_rail_defect_under_the_wheel_at_the_start_or_overlapping_another_is_re
 def test_a_measured_rail_read_from_csv_is_the_defect_it_records(tmp_path):
     # a survey of the rail dip, written as a gauge would (position [mm], height [um], the negative of a
     # depth), read back: the same samples, so the same run to rounding
-    from wheelflat.rail import read_rail_profile
+    from wheelflat.inputs.rail import read_rail_profile
 
     dip = RailDip(depth=0.4e-3, length=0.08, position=0.5)
     x, r = dip.samples()

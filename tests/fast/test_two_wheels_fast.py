@@ -8,11 +8,11 @@ import pytest
 
 from wheelflat import presets
 from wheelflat.api import simulate_scenario
-from wheelflat.kernel import track_kernel
-from wheelflat.kernel_cross import cross_kernel
-from wheelflat.memory import TrackMemory
-from wheelflat.params import Flat, SolverSettings
-from wheelflat.scenario import Scenario
+from wheelflat.model.scenario import Scenario
+from wheelflat.params.parameters import Flat, SolverSettings
+from wheelflat.track.cross_kernel import cross_kernel
+from wheelflat.track.kernel import track_kernel
+from wheelflat.track.memory import TrackMemory
 
 WHEELBASE = 5.7  # [m]
 
@@ -42,7 +42,7 @@ def test_the_compiled_history_is_each_pairs_convolution():
     # forces before the step, at every step of 600 random ones: pairs of different near lengths and tail terms
     # (2 and 3 weights near, 1 and 2 terms), the wrap of the ring buffers passed many times. Tolerance 1e-12 of
     # the sum of the weights' magnitudes times the largest force: the vector sums' order is the compiler's
-    from wheelflat.memory import commit, history, ring_position, tables
+    from wheelflat.track.memory import commit, history, ring_position, tables
 
     rng = np.random.default_rng(7)
     z = np.array([[[0.9, 0.0], [0.5 + 0.3j, 0.0]], [[0.7, 0.0], [0.8, -0.2 + 0.1j]]])

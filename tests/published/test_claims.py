@@ -1,4 +1,4 @@
-"""The seed paper's claims table (wheelflat.claims), judged on the runs of `wheelflat reproduce`.
+"""The seed paper's claims table (wheelflat.paper.claims), judged on the runs of `wheelflat reproduce`.
 
 Each claim's verdict on the paper's settings must be what the table says wheelflat finds (``expected``):
 reproduced where it says so, and different where it says so (the deep-flat peaks, the empty wagon's printed
@@ -13,8 +13,8 @@ import re
 import pytest
 
 from wheelflat import SolverSettings
-from wheelflat.claims import CLAIMS, PAPER, summary, verdict
-from wheelflat.reproduce import gather
+from wheelflat.paper.claims import CLAIMS, PAPER, summary, verdict
+from wheelflat.paper.reproduce import gather
 
 
 @pytest.fixture(scope="module")

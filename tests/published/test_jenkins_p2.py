@@ -30,8 +30,8 @@ from scipy.signal import butter, sosfiltfilt
 
 import wheelflat as wf
 from wheelflat import Flat
-from wheelflat.rail import DippedJoint
-from wheelflat.track import receptance
+from wheelflat.inputs.rail import DippedJoint
+from wheelflat.track.continuous import receptance
 
 LENGTH = 6.0  # the dip [m]: 3 m of down-slope before the joint, for the transient of its start to decay
 X0 = 0.5 + LENGTH / 2  # the joint's track position [m]

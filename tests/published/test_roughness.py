@@ -13,8 +13,8 @@ import pytest
 
 import wheelflat as wf
 from wheelflat import Flat, ParameterError
-from wheelflat.rail import RailRoughness, parse_roughness
-from wheelflat.roughness import ISO3095_LIMIT, TAPER, band_levels, process, realise
+from wheelflat.inputs.rail import RailRoughness, parse_roughness
+from wheelflat.inputs.roughness import ISO3095_LIMIT, TAPER, band_levels, process, realise
 
 
 def test_iso_3095_fig_2_is_the_limit_as_printed():

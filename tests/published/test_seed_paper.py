@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 import wheelflat
-from wheelflat.params import Flat
+from wheelflat.params.parameters import Flat
 
 
 def _run(wagon: str, speed_kmh: float, depth_mm: float = 0.2, revolutions: float = 2.0, **kw):

@@ -144,17 +144,17 @@ def test_api_other_groups():
 
 
 def test_non_finite_state_stops_the_run_naming_step_and_time(monkeypatch, tmp_path, capsys):
-    import wheelflat.solver
-    from wheelflat.params import NumericalError
+    import wheelflat.solve.reference
+    from wheelflat.params.parameters import NumericalError
 
-    real = wheelflat.solver.contact_force
+    real = wheelflat.solve.reference.contact_force
     calls = {"n": 0}
 
     def flaky(*args):
         calls["n"] += 1
         return math.nan if calls["n"] == 500 else real(*args)
 
-    monkeypatch.setattr(wheelflat.solver, "contact_force", flaky)
+    monkeypatch.setattr(wheelflat.solve.reference, "contact_force", flaky)
     with pytest.raises(NumericalError, match=r"non-finite state at step 500 \(t = 0.005 s\)"):
         wheelflat.simulate(solver="reference", revolutions=0.1)
     calls["n"] = 0
@@ -183,7 +183,7 @@ def test_settings_types(tmp_path):
         SolverSettings(wavenumbers=640.5)  # type: ignore[arg-type]
     f = tmp_path / "s.toml"
     f.write_text('[solver]\ndt = "fast"\n')
-    from wheelflat.sweepspec import build_spec
+    from wheelflat.study.spec import build_spec
 
     with pytest.raises(ParameterError, match="solver.dt = 'fast' is not a number"):
         build_spec(spec_file=f)
@@ -195,12 +195,12 @@ def test_settings_types(tmp_path):
 
 
 def test_internal_error_hides_traceback_unless_debug(monkeypatch, capsys):
-    import wheelflat.solver
+    import wheelflat.solve.reference
 
     def boom(*args, **kw):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(wheelflat.solver, "solve_system", boom)
+    monkeypatch.setattr(wheelflat.solve.reference, "solve_system", boom)
     assert main(["run", "--solver", "reference"]) == 1
     err = capsys.readouterr().err
     assert "internal error: RuntimeError: boom" in err and "Traceback" not in err and "--debug" in err
@@ -212,8 +212,8 @@ def test_ctrl_c_wrapped_in_another_error_is_an_interrupt(monkeypatch, capsys):
     """Python 3.11 wraps a KeyboardInterrupt that lands while an imported module makes a class in a RuntimeError
     ("Error calling __set_name__"; a sweep interrupted at 20 % once said "internal error" so): the command
     ends interrupted (130, one line), and an error that Ctrl-C did not cause is still an internal one."""
-    import wheelflat.solver
-    from wheelflat._signals import INTERRUPTED
+    import wheelflat.solve.reference
+    from wheelflat._util.signals import INTERRUPTED
 
     def wrapped(*args, **kw):
         try:
@@ -221,7 +221,7 @@ def test_ctrl_c_wrapped_in_another_error_is_an_interrupt(monkeypatch, capsys):
         except KeyboardInterrupt as e:
             raise RuntimeError("Error calling __set_name__ on 'Field' instance 'prefix'") from e
 
-    monkeypatch.setattr(wheelflat.solver, "solve_system", wrapped)
+    monkeypatch.setattr(wheelflat.solve.reference, "solve_system", wrapped)
     assert main(["run", "--solver", "reference"]) == INTERRUPTED
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("interrupted") and "internal error" not in err[0]
@@ -232,7 +232,7 @@ def test_ctrl_c_wrapped_in_another_error_is_an_interrupt(monkeypatch, capsys):
         except ValueError as e:
             raise RuntimeError("boom") from e
 
-    monkeypatch.setattr(wheelflat.solver, "solve_system", unrelated)
+    monkeypatch.setattr(wheelflat.solve.reference, "solve_system", unrelated)
     assert main(["run", "--solver", "reference"]) == 1
     assert "internal error: RuntimeError: boom" in capsys.readouterr().err
 
@@ -242,7 +242,7 @@ def test_ctrl_c_before_the_command_line_answers_it_ends_the_program_interrupted(
     lines: once in 200 interrupted sweeps it printed a traceback) ends the program as any Ctrl-C does: one
     `interrupted` line, by SIGINT, no traceback."""
     code = (
-        "import sys, wheelflat.cli as cli\n"
+        "import sys, wheelflat.cli.entry as cli\n"
         "def early(args):\n    raise KeyboardInterrupt\n"
         "cli._refuse_odd_numbers = early\n"
         "sys.argv = ['wheelflat', 'run']\n"

@@ -12,7 +12,7 @@ import xarray as xr
 import wheelflat
 from wheelflat import Contact, Flat, ParameterError, SolverSettings, presets
 from wheelflat.cli import main
-from wheelflat.sweepspec import build_spec
+from wheelflat.study.spec import build_spec
 
 
 def _one_line_error(args, capsys) -> str:
@@ -45,12 +45,12 @@ def test_a_finished_study_is_checked_against_the_one_asked_for(tmp_path, capsys)
 
 
 def test_a_contact_stiffness_axis_does_not_collide_with_its_metric(tmp_path):
-    from wheelflat.registry import PARAMETERS
-    from wheelflat.sweep import assemble, dimension_name
+    from wheelflat.params.registry import PARAMETERS
+    from wheelflat.study.sweep import assemble, dimension_name
 
     names = [p.name for p in PARAMETERS.values()]
     dims = [dimension_name(n) for n in names]
-    from wheelflat.metrics import METRICS, STUDY_VARIABLES
+    from wheelflat.model.metrics import METRICS, STUDY_VARIABLES
 
     assert not set(dims) & set(STUDY_VARIABLES) and len(set(dims)) == len(dims)
     spec = build_spec(sets=["contact.kH=1e9,1.2e9"], settings={"revolutions": 0.6})
@@ -148,7 +148,7 @@ from hypothesis import strategies as st  # noqa: E402
 
 
 def _journal(tmp_path, n: int = 3):
-    from wheelflat.sweep import CaseStore
+    from wheelflat.study.sweep import CaseStore
 
     store = CaseStore(tmp_path / "s.nc")
     from wheelflat.study.store import STORED_METRICS
@@ -184,7 +184,7 @@ def test_bad_journal_lines_are_skipped_counted_and_computed_again(edit, tmp_path
 
 
 def test_conflicting_duplicates_are_both_dropped(tmp_path):
-    from wheelflat.sweep import record_check
+    from wheelflat.study.sweep import record_check
 
     store, records = _journal(tmp_path)
     key = f"{1:032x}"
@@ -207,7 +207,7 @@ def test_no_journal_content_changes_a_result(data, tmp_path_factory):
     for _ in range(data.draw(st.integers(1, 5))):
         i = data.draw(st.integers(0, len(text) - 1))
         text[i] = data.draw(st.integers(0, 255))
-    from wheelflat.sweep import CaseStore
+    from wheelflat.study.sweep import CaseStore
 
     planted = CaseStore(tmp / "x.nc")
     planted.path.write_bytes(bytes(text))
@@ -216,7 +216,7 @@ def test_no_journal_content_changes_a_result(data, tmp_path_factory):
 
 
 def _cache_entry(tmp_path, monkeypatch):
-    from wheelflat import kernel as K
+    from wheelflat.track import kernel as K
 
     monkeypatch.setenv("WHEELFLAT_CACHE_DIR", str(tmp_path))
     K._cached_kernel.cache_clear()
@@ -229,7 +229,7 @@ def _cache_entry(tmp_path, monkeypatch):
 def _rewrite(path, digest=True, **changes):
     """Rewrite a cache entry with ``changes``, as a well-formed entry whose digest matches (``digest``), so
     that only the physics checks can see the change, or with the digest of the old content."""
-    from wheelflat.kernel import _digest
+    from wheelflat.track.kernel import _digest
 
     with np.load(path) as f:
         arrays = {k: f[k] for k in f.files} | changes
@@ -278,7 +278,7 @@ def test_no_kernel_cache_content_changes_an_answer(data, tmp_path_factory):
     # checks, or (a change within them) moves the peak force by less than the fit's 1e-3 tolerance
     import warnings
 
-    from wheelflat import kernel as K
+    from wheelflat.track import kernel as K
 
     tmp = tmp_path_factory.mktemp("c")
     mp = pytest.MonkeyPatch()
@@ -365,9 +365,9 @@ def _inject_enospc(monkeypatch, folder):
         raise AssertionError("not reached")
 
     monkeypatch.setattr(xarray.Dataset, "to_netcdf", nc_full)
-    import wheelflat._io
+    import wheelflat._util.io
 
-    monkeypatch.setattr(wheelflat._io.shutil, "disk_usage", lambda p: type("U", (), {"free": 0})())
+    monkeypatch.setattr(wheelflat._util.io.shutil, "disk_usage", lambda p: type("U", (), {"free": 0})())
 
 
 def test_a_full_disk_is_said_plainly_and_leaves_nothing(small_disk, monkeypatch, capsys):
@@ -399,9 +399,9 @@ def test_a_full_disk_during_a_study_is_said_plainly(small_disk, tmp_path, monkey
 
 def test_run_out_written_meanwhile_is_not_replaced_without_force(tmp_path, monkeypatch, capsys):
     # two `run --out same` at once: the check before the work passed for both; the second must not replace
-    import wheelflat.fast
+    import wheelflat.solve.fast
 
-    real = wheelflat.fast.solve_system
+    real = wheelflat.solve.fast.solve_system
 
     def meanwhile(*args, **kw):
         out = real(*args, **kw)
@@ -409,7 +409,7 @@ def test_run_out_written_meanwhile_is_not_replaced_without_force(tmp_path, monke
         (tmp_path / "o" / "run.json").write_text("the other run's")
         return out
 
-    monkeypatch.setattr(wheelflat.fast, "solve_system", meanwhile)
+    monkeypatch.setattr(wheelflat.solve.fast, "solve_system", meanwhile)
     assert main(["run", "--revolutions", "0.6", "--out", str(tmp_path / "o")]) == 2
     assert "another process; add --force" in capsys.readouterr().err
     assert (tmp_path / "o" / "run.json").read_text() == "the other run's"
@@ -429,10 +429,10 @@ def test_huge_studies_are_counted_before_they_are_built(tmp_path, capsys):
 
 @pytest.mark.serial
 def test_a_long_study_says_how_long_before_it_starts(tmp_path, monkeypatch, capsys):
-    import wheelflat.sweep
-    from wheelflat.sweep import run_sweep
+    import wheelflat.study.sweep
+    from wheelflat.study.sweep import run_sweep
 
-    monkeypatch.setattr(wheelflat.sweep, "LONG_RUN", 0.0)
+    monkeypatch.setattr(wheelflat.study.sweep, "LONG_RUN", 0.0)
     run_sweep(build_spec(options={"speed": "60,120"}, settings={"revolutions": 0.6}), tmp_path / "s.nc", workers=1)
     err = capsys.readouterr().err
     import math
@@ -448,7 +448,7 @@ def test_a_cross_kernel_is_cached_on_disk_and_checked_when_loaded(tmp_path, monk
     # another case's) is fitted afresh with a warning
     import warnings
 
-    from wheelflat import kernel_cross as KC
+    from wheelflat.track import cross_kernel as KC
 
     monkeypatch.setenv("WHEELFLAT_CACHE_DIR", str(tmp_path))
     KC._cached.cache_clear()
@@ -486,9 +486,13 @@ def test_a_cross_kernel_is_cached_on_disk_and_checked_when_loaded(tmp_path, monk
 def test_compiled_code_is_cached_under_a_key_of_every_source_file(tmp_path):
     """numba checks a cached function against its own file only (numba issue #1833): a change to the track
     memory's history left the time loop, cached from another file, running the old code. Every compiled
-    function of the package is cached under a hash of all its source files (wheelflat._jit), so any change to
+    function of the package is cached under a hash of all its source files (wheelflat._util.jit), so any change to
     any of them compiles afresh."""
-    from wheelflat import _jit, contact, fast_any, fast_quarter, memory
+    from wheelflat._util import jit as _jit
+    from wheelflat.model import contact
+    from wheelflat.solve import array_loop as fast_any
+    from wheelflat.solve import quarter_loop as fast_quarter
+    from wheelflat.track import memory
 
     (tmp_path / "sub").mkdir()
     (tmp_path / "a.py").write_text("x = 1\n")
@@ -514,8 +518,8 @@ def test_a_moment_kernel_is_cached_on_disk_and_checked_when_loaded(tmp_path, mon
     residues when loaded."""
     import warnings
 
-    from wheelflat.kernel import cache_dir, kernel_settings
-    from wheelflat.track_response import kernel_weights
+    from wheelflat.track.kernel import cache_dir, kernel_settings
+    from wheelflat.track.response import kernel_weights
 
     monkeypatch.setenv("WHEELFLAT_CACHE_DIR", str(tmp_path))
     track, s = presets.track("ballasted-concrete"), kernel_settings(SolverSettings())
@@ -547,9 +551,9 @@ def test_a_points_split_kernels_are_cached_on_disk_and_checked_when_loaded(tmp_p
     made again with a warning, since its rebuilt kernels are checked against the residues when loaded."""
     import warnings
 
-    from wheelflat import point_memory
-    from wheelflat.kernel import cache_dir, kernel_settings
-    from wheelflat.track_points import grid, split_table
+    from wheelflat.outputs.points import grid, split_table
+    from wheelflat.track import point_kernels as point_memory
+    from wheelflat.track.kernel import cache_dir, kernel_settings
 
     monkeypatch.setenv("WHEELFLAT_CACHE_DIR", str(tmp_path))
     track, s, V = presets.track("ballasted-concrete"), kernel_settings(SolverSettings()), 30.0

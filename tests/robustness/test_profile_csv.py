@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from wheelflat import ParameterError
-from wheelflat.profile_csv import read_profile
-from wheelflat.scenario import Scenario
+from wheelflat.inputs.profile_csv import read_profile
+from wheelflat.model.scenario import Scenario
 
 R = 0.5
 

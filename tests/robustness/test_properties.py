@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 
 import wheelflat
 from wheelflat import Flat, presets
-from wheelflat._io import write_atomic
-from wheelflat.checks import chord_depth
+from wheelflat._util.io import write_atomic
+from wheelflat.model.checks import chord_depth
 
 wagons = st.sampled_from(["esx-loaded", "esx-empty"])
 speeds = st.floats(min_value=15.0, max_value=140.0)  # km/h
@@ -91,7 +91,7 @@ def test_killed_writer_leaves_old_files(tmp_path):
     res.save(tmp_path)
     before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
     code = (
-        "import time, wheelflat, wheelflat._io as io\n"
+        "import time, wheelflat, wheelflat._util.io as io\n"
         "orig = io.write_atomic_many\n"
         "def slow(items, **kw):\n"
         "    items = [(p, (lambda w: (lambda q: (w(q), time.sleep(30))))(w)) if p.suffix == '.json' else (p, w)\n"

@@ -10,11 +10,11 @@ import pytest
 
 import wheelflat
 from wheelflat import Contact, Flat, ParameterError, SolverSettings, presets
-from wheelflat.inputs import INPUT_KINDS, Inputs
-from wheelflat.rail import DippedJoint, RailDip
-from wheelflat.registry import GROUPS, PARAMETERS, QUANTITIES, markdown_table, of_group
-from wheelflat.scenario import Scenario
-from wheelflat.system import compile_system
+from wheelflat.inputs.rail import DippedJoint, RailDip
+from wheelflat.inputs.table import INPUT_KINDS, Inputs
+from wheelflat.model.scenario import Scenario
+from wheelflat.model.system import compile_system
+from wheelflat.params.registry import GROUPS, PARAMETERS, QUANTITIES, markdown_table, of_group
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "parameters.md"
 # the objects each group's values are tried on: a preset or the defaults
@@ -100,7 +100,7 @@ def test_speed_range_is_the_registry_s():
 
 
 def test_docs_table_is_the_registry_s():
-    # docs/parameters.md is generated (python -m wheelflat.registry > docs/parameters.md): a change of a unit,
+    # docs/parameters.md is generated (python -m wheelflat.params.registry > docs/parameters.md): a change of a unit,
     # range or meaning that is not written there fails here
     assert DOCS.read_text() == markdown_table()
 
@@ -141,7 +141,7 @@ def test_an_input_kind_a_solver_does_not_evaluate_is_refused_not_dropped(solver,
 
 
 def test_docs_metrics_table_is_the_registry_s():
-    # docs/metrics.md is generated (python -m wheelflat.metrics > docs/metrics.md)
-    from wheelflat.metrics import markdown_table as metrics_table
+    # docs/metrics.md is generated (python -m wheelflat.model.metrics > docs/metrics.md)
+    from wheelflat.model.metrics import markdown_table as metrics_table
 
     assert (DOCS.parent / "metrics.md").read_text() == metrics_table()

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wheelflat.params import EnvironmentFault
+from wheelflat.params.parameters import EnvironmentFault
 from wheelflat.study.signals import SignalSpec
 from wheelflat.study.stage import SignalStage
 

@@ -11,7 +11,7 @@ import pytest
 import wheelflat
 from wheelflat import ParameterError
 from wheelflat.cli import main
-from wheelflat.sweepspec import build_spec
+from wheelflat.study.spec import build_spec
 
 
 def _json_run(args, capsys):
@@ -89,7 +89,7 @@ def test_sweep_file_fixed_tables_apply_to_every_case(tmp_path):
     f.write_text('[wagon]\nk = 2.0e6\n[contact]\nlaw = "hertz"\n[sweep]\nwagon = ["esx-loaded", "esx-empty"]\n')
     spec = build_spec(spec_file=f)
     assert spec.axes["contact"] == ["hertz"] and spec.base == {"wagon.suspension_stiffness": 2.0e6}
-    from wheelflat.sweep import case_parameters
+    from wheelflat.study.sweep import case_parameters
 
     for case in spec.cases():
         wagon, _, contact, _, _ = case_parameters(spec, case)

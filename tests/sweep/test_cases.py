@@ -8,9 +8,9 @@ import json
 import pytest
 
 from wheelflat import ParameterError, SolverSettings, presets
-from wheelflat.scenario import Scenario
+from wheelflat.model.scenario import Scenario
 from wheelflat.study.cases import CaseBuilder, canonical_case, case_key, case_keys
-from wheelflat.sweepspec import build_spec
+from wheelflat.study.spec import build_spec
 
 SPEC = build_spec(options={"speed": "60,90", "flat_depth": "0.2,0.4", "wagon": "esx-loaded,esx-empty"})
 

@@ -9,12 +9,12 @@ import dataclasses
 import numpy as np
 
 from wheelflat import presets
-from wheelflat.kernel import track_kernel
-from wheelflat.params import Contact, Flat, SolverSettings
-from wheelflat.scenario import Scenario
+from wheelflat.model.scenario import Scenario
+from wheelflat.outputs.points import give_splits
+from wheelflat.params.parameters import Contact, Flat, SolverSettings
 from wheelflat.study.signals import SignalSpec
 from wheelflat.study.tasks import batch_task, points_task
-from wheelflat.track_points import give_splits
+from wheelflat.track.kernel import track_kernel
 
 
 def test_batches_read_the_points_split_kernels_they_are_given():

@@ -11,8 +11,8 @@ import xarray as xr
 
 import wheelflat
 from wheelflat.cli import main
-from wheelflat.params import Flat
-from wheelflat.sensors import axlebox_acceleration, rail_acceleration, wild_readings
+from wheelflat.outputs.sensors import axlebox_acceleration, rail_acceleration, wild_readings
+from wheelflat.params.parameters import Flat
 
 # studies start processes (Dask workers): run alone (README)
 pytestmark = pytest.mark.serial

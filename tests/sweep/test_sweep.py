@@ -18,12 +18,12 @@ import xarray as xr
 
 import wheelflat
 from wheelflat.cli import main
-from wheelflat.metrics import METRICS
-from wheelflat.params import Flat, NewFlat, ParameterError, RoundedFlat
-from wheelflat.plots import study_figures
+from wheelflat.model.metrics import METRICS
+from wheelflat.params.parameters import Flat, NewFlat, ParameterError, RoundedFlat
 from wheelflat.study.cases import CaseBuilder
-from wheelflat.sweep import CaseStore, plan_batches, run_sweep
-from wheelflat.sweepspec import build_spec, parse_values
+from wheelflat.study.plots import study_figures
+from wheelflat.study.spec import build_spec, parse_values
+from wheelflat.study.sweep import CaseStore, plan_batches, run_sweep
 
 # studies start processes (Dask workers, programs), interrupt and kill them, and time it: run alone (README)
 pytestmark = pytest.mark.serial
@@ -177,7 +177,7 @@ def test_a_study_keeps_each_wheels_metrics_on_a_wheel_dimension(tmp_path):
     recs = [json.loads(line) for line in lines]
     for rec in recs:
         rec["metrics"].pop("wheels", None)
-        rec["check"] = wheelflat.sweep.record_check(rec["key"], rec["metrics"])
+        rec["check"] = wheelflat.study.sweep.record_check(rec["key"], rec["metrics"])
     journal.write_text("".join(json.dumps(r) + "\n" for r in recs))
     with pytest.warns(UserWarning, match="1 lines are not valid records"):
         assert run_sweep(spec, tmp_path / "s.nc", workers=1, quiet=True, force=True).computed == 1
@@ -321,7 +321,7 @@ def test_killed_client_loses_no_finished_case(tmp_path):
     children = psutil.Process(proc.pid).children(recursive=True)
     proc.kill()
     proc.communicate(timeout=60)
-    # each worker watches its parent (wheelflat._worker_watch, a 0.2 s poll): gone within seconds
+    # each worker watches its parent (wheelflat._util.worker_watch, a 0.2 s poll): gone within seconds
     _, alive = psutil.wait_procs(children, timeout=10)
     assert not alive, f"processes left running after the client was killed: {alive}"
     _rerun_computes_only_the_rest(out, store)
@@ -432,7 +432,7 @@ def test_plot_study(tmp_path, capsys):
 
 def test_in_process_callers_spawn_their_workers(tmp_path, monkeypatch):
     # fork is the program's default only: a caller's process may hold threads (as pytest's does)
-    import wheelflat.cluster as cluster_module
+    import wheelflat.study.cluster as cluster_module
 
     seen = []
     real = cluster_module.local_cluster
@@ -452,7 +452,7 @@ def test_heap_frozen_while_the_sweep_runs_and_handed_back(tmp_path, monkeypatch)
     inherit them frozen), and has them back after it, also after a sweep that failed."""
     import gc
 
-    import wheelflat.cluster as cluster_module
+    import wheelflat.study.cluster as cluster_module
 
     frozen = []
     real = cluster_module.local_cluster
@@ -478,7 +478,7 @@ def test_heap_frozen_while_the_sweep_runs_and_handed_back(tmp_path, monkeypatch)
 def test_background_import_loads_what_is_missing_and_defers_errors(tmp_path, monkeypatch):
     """The assembly's modules load in a thread while the workers compute; nothing starts where they are
     loaded already, and a module that fails there raises where it is used, with its own error."""
-    from wheelflat.cluster import import_in_background
+    from wheelflat.study.cluster import import_in_background
 
     (tmp_path / "wf_probe_ok.py").write_text("VALUE = 42\n")
     (tmp_path / "wf_probe_bad.py").write_text("raise ImportError('probe is broken')\n")
@@ -600,7 +600,7 @@ def test_sigterm_ends_a_sweep_like_ctrl_c(tmp_path):
 
 
 def test_workers_are_capped_at_a_multiple_of_the_cpus(tmp_path, capsys):
-    from wheelflat.cluster import WORKERS_PER_CPU
+    from wheelflat.study.cluster import WORKERS_PER_CPU
 
     n = WORKERS_PER_CPU * (os.cpu_count() or 1) + 1
     assert main(["sweep", "--out", str(tmp_path / "s.nc"), "--workers", str(n)]) == 2
@@ -619,11 +619,11 @@ def _free_port() -> int:
 def test_a_scheduler_without_workers_and_one_that_cannot_be_reached(tmp_path, capsys, monkeypatch):
     """Issue 12 items 2 and 10: said within seconds, in one line, exit 2 (it used to wait for ever, or say
     "internal error" after 22 s)."""
-    import wheelflat.cluster
+    import wheelflat.study.cluster
     import wheelflat.study.tasks
 
     monkeypatch.setattr(wheelflat.study.tasks, "WORKER_WAIT", 2.0)
-    monkeypatch.setattr(wheelflat.cluster, "CONNECT_TIMEOUT", 2)
+    monkeypatch.setattr(wheelflat.study.cluster, "CONNECT_TIMEOUT", 2)
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"
     t0 = time.time()

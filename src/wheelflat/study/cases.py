@@ -14,12 +14,13 @@ import json
 from collections import defaultdict
 from typing import Any
 
-from .. import __version__, presets
-from ..kernel import KERNEL_VERSION
-from ..params import AnyFlat, Contact, Flat, NewFlat, RoundedFlat, SolverSettings, Track, Wagon
-from ..scenario import Scenario
-from ..solver import MARCH_VERSION
-from ..sweepspec import NAMED_AXES, SweepSpec, canonical_parameter
+from .._util.version import __version__
+from ..model.scenario import Scenario
+from ..params import presets
+from ..params.parameters import AnyFlat, Contact, Flat, NewFlat, RoundedFlat, SolverSettings, Track, Wagon
+from ..solve.reference import MARCH_VERSION
+from ..track.kernel import KERNEL_VERSION
+from .spec import NAMED_AXES, SweepSpec, canonical_parameter
 
 #: most cases a study may have unless asked (``max_cases``, ``--max-cases``): a slipped range step would
 #: otherwise build millions of cases before anything is said
@@ -32,7 +33,7 @@ def dimension_name(axis: str) -> str:
     """Axis name -> dataset dimension name: ``wagon.suspension_stiffness`` -> ``wagon_suspension_stiffness``;
     ``contact.stiffness`` -> ``contact_stiffness_axis``, since ``contact_stiffness`` is a metric variable (a
     dimension and a variable of one name cannot be written)."""
-    from ..metrics import STUDY_VARIABLES
+    from ..model.metrics import STUDY_VARIABLES
 
     name = axis.replace(".", "_")
     return f"{name}_axis" if name in STUDY_VARIABLES else name

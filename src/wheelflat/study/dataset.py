@@ -12,14 +12,14 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
-from .._io import write_atomic_many, write_error
-from .._signals import interrupts_deferred
-from ..metrics import METRICS, STUDY_WHEEL_METRICS
-from ..params import ParameterError
-from ..registry import lookup
-from ..sweepspec import BASIC_AXES, NAME_AXES, NAMED_AXES, SweepSpec
+from .._util.io import write_atomic_many, write_error
+from .._util.signals import interrupts_deferred
+from .._util.version import __version__
+from ..model.metrics import METRICS, STUDY_WHEEL_METRICS
+from ..params.parameters import ParameterError
+from ..params.registry import lookup
 from .cases import CaseBuilder, dimension_name
+from .spec import BASIC_AXES, NAME_AXES, NAMED_AXES, SweepSpec
 from .store import wheels_of
 
 
@@ -129,7 +129,7 @@ def study_frame(ds: Any) -> Any:
 def write_dataset(ds: Any, out: Path, csv: bool = False, committing: Callable[[], None] | None = None) -> None:
     """Write atomically: to a temporary name beside ``out``, then rename over it; with ``csv``, the CSV beside
     it too (``.nc``: both or neither). ``committing`` is called once everything is written, before the
-    first rename (:func:`wheelflat._io.write_atomic_many`)."""
+    first rename (:func:`wheelflat._util.io.write_atomic_many`)."""
     csv_item = (out.with_suffix(".csv"), lambda p: study_frame(ds).to_csv(p, float_format="%.9g"))
     if out.suffix == ".nc":
         write_atomic_many([(out, lambda p: ds.to_netcdf(p))] + [csv_item] * csv, committing=committing)

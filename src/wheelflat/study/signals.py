@@ -14,13 +14,13 @@ The signals (:data:`SIGNALS`):
     each wheel's contact force [N], as the model computes it, sampled;
 ``axlebox``
     each wheel's axlebox acceleration [m/s^2] through the accelerometer's low-pass at ``axlebox_cutoff_hz``
-    (:func:`wheelflat.sensors.axlebox_acceleration`);
+    (:func:`wheelflat.outputs.sensors.axlebox_acceleration`);
 ``wild``
     the readings of a wheel-impact-load detector's ``wild_cribs`` cribs from ``wild_first_crib`` [m]
-    (:func:`wheelflat.sensors.wild_readings`: each crib's calibrated shear difference [N]), sampled;
+    (:func:`wheelflat.outputs.sensors.wild_readings`: each crib's calibrated shear difference [N]), sampled;
 ``rail_acceleration``
     the rail's acceleration [m/s^2] at the track positions ``rail_points`` [m] through accelerometers cut off
-    at ``rail_cutoff_hz`` (:func:`wheelflat.sensors.rail_acceleration`).
+    at ``rail_cutoff_hz`` (:func:`wheelflat.outputs.sensors.rail_acceleration`).
 
 A study resumes as its metrics do: each finished case's signals are kept in ``<study>.signals.d/``
 (:mod:`wheelflat.study.stage`: a file per batch of cases, holding the digest of its arrays), and a file that
@@ -38,11 +38,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..params import ParameterError, SolverSettings
-from ..scenario import Scenario
+from ..model.scenario import Scenario
+from ..params.parameters import ParameterError, SolverSettings
 
 if TYPE_CHECKING:
-    from ..results import Result
+    from ..outputs.result import Result
     from .stage import SignalStage
 
 #: signal name -> (its variable in the store, its own dimension, unit, long name)
@@ -108,14 +108,19 @@ class SignalSpec:
         """The track quantities its signals read at fixed points (:data:`POINT_SIGNALS`)."""
         return tuple(POINT_SIGNALS[n] for n in self.names if n in POINT_SIGNALS)
 
+    @property
+    def variables(self) -> list[str]:
+        """The store's variables of its signals (:data:`SIGNALS`), sorted."""
+        return sorted(SIGNALS[n][0] for n in self.names)
+
     def to_dict(self) -> dict[str, Any]:
         points = None if self.rail_points is None else list(self.rail_points)
         return asdict(self) | {"names": list(self.names), "rail_points": points}
 
     def check(self, scenario: Scenario, settings: SolverSettings) -> None:
         """Refuse (one line) a rate, a cut-off or a detector that this case could not have."""
-        from ..instruments import check_instruments
-        from ..sensors import sampling
+        from ..outputs.instruments import check_instruments
+        from ..outputs.sensors import sampling
 
         sampling(settings.dt, self.rate_hz, "--signal-rate")
         rail = "rail_acceleration" in self.names
@@ -129,8 +134,8 @@ class SignalSpec:
 def case_signals(result: Result, spec: SignalSpec) -> dict[str, NDArray]:
     """The signals of one run (with its series): ``{variable: values[channel, sample]}`` (float32: a detection
     study's sensors resolve far less than its 7 digits; the detector's readings are made with their near sums
-    in float32, within a few units in its last place of the peak, :func:`wheelflat.track_points._histories`)."""
-    from ..sensors import axlebox_acceleration, rail_acceleration, sampling, wild_readings
+    in float32, within a few units in its last place of the peak, :func:`wheelflat.outputs.points._histories`)."""
+    from ..outputs.sensors import axlebox_acceleration, rail_acceleration, sampling, wild_readings
 
     every = sampling(result.settings.dt, spec.rate_hz)
     out: dict[str, NDArray] = {}

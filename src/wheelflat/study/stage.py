@@ -16,15 +16,25 @@ import json
 import os
 from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Any, Generic, Protocol, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-from ..params import EnvironmentFault
+from ..params.parameters import EnvironmentFault
 
-if TYPE_CHECKING:
-    from .signals import SignalSpec
+
+class StagedSignals(Protocol):
+    """What the stage needs of a study's signals (a :class:`wheelflat.study.signals.SignalSpec`)."""
+
+    @property
+    def variables(self) -> list[str]:
+        """The store's variables of the signals, sorted."""
+        ...
+
+    def to_dict(self) -> dict[str, Any]:
+        """The signals' settings, as plain data."""
+        ...
 
 
 #: the signals of the cases staged in this run that are also kept in memory, for the store [bytes]; past it they
@@ -41,16 +51,17 @@ def _digest(arrays: dict[str, NDArray]) -> str:
     return h.hexdigest()
 
 
-class SignalStage:
+Spec = TypeVar("Spec", bound=StagedSignals)
+
+
+class SignalStage(Generic[Spec]):
     """The finished cases' signals in ``<study>.signals.d/`` (module docstring), for the signals ``spec``."""
 
-    def __init__(self, out: Path, spec: SignalSpec) -> None:
-        from .signals import SIGNALS
-
+    def __init__(self, out: Path, spec: Spec) -> None:
         self.spec = spec
         self.dir = out.with_suffix(".signals.d")
         self.bad = 0  # files that did not check
-        self.variables = sorted(SIGNALS[n][0] for n in spec.names)
+        self.variables = spec.variables
         self._settings = json.dumps(spec.to_dict(), sort_keys=True)
         self._index: dict[str, tuple[Path, int]] | None = None
         self._shapes: dict[str, dict[str, tuple[int, int]]] = {}

@@ -17,8 +17,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from .._io import write_error
-from ..metrics import METRICS, STUDY_WHEEL_METRICS
+from .._util.io import write_error
+from ..model.metrics import METRICS, STUDY_WHEEL_METRICS
 
 #: the metrics every stored case must have (a store written by another version may lack some)
 STORED_METRICS = {key for key, m in METRICS.items() if m.variable is not None}

@@ -8,14 +8,14 @@ from collections import defaultdict
 from collections.abc import Callable, Mapping
 from typing import Any
 
-from .._signals import interrupts_deferred
-from ..cluster import import_in_background
-from ..fast import fast_memory, march_fast, solve_system
-from ..kernel import TrackKernel, track_kernel
-from ..metrics import STUDY_WHEEL_METRICS
-from ..params import EnvironmentFault, SolverSettings, Track
-from ..scenario import Scenario
-from ..system import compile_system, window_steps
+from .._util.signals import interrupts_deferred
+from ..model.metrics import STUDY_WHEEL_METRICS
+from ..model.scenario import Scenario
+from ..model.system import compile_system, window_steps
+from ..params.parameters import EnvironmentFault, SolverSettings, Track
+from ..solve.fast import fast_memory, march_fast, solve_system
+from ..track.kernel import TrackKernel, track_kernel
+from .cluster import import_in_background
 from .progress import progress_bar
 from .signals import SignalSpec, case_signals
 from .stage import SignalStage
@@ -39,9 +39,9 @@ def kernel_task(track: Track, speed: float, settings: SolverSettings) -> TrackKe
 
 def points_task(track: Track, speed: float, settings: SolverSettings, quantities: tuple[str, ...]) -> dict[str, Any]:
     """Dask task: a fixed point's split kernels of each of ``quantities`` for one (track, speed)
-    (:func:`wheelflat.track_points.split_table`), made once for every worker whose batches read points."""
-    from ..kernel import kernel_settings
-    from ..track_points import split_table
+    (:func:`wheelflat.outputs.points.split_table`), made once for every worker whose batches read points."""
+    from ..outputs.points import split_table
+    from ..track.kernel import kernel_settings
 
     return {q: split_table(track, speed, kernel_settings(settings), q) for q in quantities}
 
@@ -57,8 +57,8 @@ def batch_task(items: list[tuple[str, Scenario]], settings: SolverSettings, kern
     import warnings
 
     if points and items:
-        from ..kernel import kernel_settings
-        from ..track_points import give_splits
+        from ..outputs.points import give_splits
+        from ..track.kernel import kernel_settings
 
         case = items[0][1]
         give_splits({(case.track, case.speed, kernel_settings(settings), q): v for q, v in points.items()})
@@ -72,7 +72,7 @@ def batch_task(items: list[tuple[str, Scenario]], settings: SolverSettings, kern
                 m = march_fast(system, fast_memory(system, kernel), keep_series=False)["metrics"]
                 m |= dict.fromkeys(SERIES_METRICS)
             else:  # the series, named as a run's, for the instruments and the rail
-                from ..results import Result
+                from ..outputs.result import Result
 
                 series = solve_system(system, kernel, forces_only=not rail)  # all an instrument reads
                 m = series.pop("metrics")

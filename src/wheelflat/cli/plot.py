@@ -1,0 +1,39 @@
+"""``wheelflat plot``: a study's figures."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from .app import app
+
+
+@app.command()
+def plot(
+    study: Annotated[Path, typer.Argument(help="A study written by `wheelflat sweep` (.nc or .zarr).")],
+    out: Annotated[Path | None, typer.Option(help="Folder for the PNG files (default: beside the study).")] = None,
+    metric: Annotated[
+        list[str] | None,
+        typer.Option(help="Metrics, by study or JSON name (default: peak and dynamic force, acceleration, loss)."),
+    ] = None,
+    x: Annotated[
+        str | None, typer.Option("--x", help="Swept axis on the horizontal axis (default: speed, else the first).")
+    ] = None,
+    threshold: Annotated[
+        list[float] | None,
+        typer.Option(help="Horizontal line at this value, in the plot's unit [kN for forces] (repeatable)."),
+    ] = None,
+) -> None:
+    """Draw a study: each metric against one swept axis, a curve per other value; heat maps for two axes."""
+    from ..study.plots import plot_study
+    from ..study.sweep import open_study
+
+    ds = open_study(study)
+    try:
+        paths = plot_study(ds, out or study.parent, stem=study.stem, metrics=metric, x=x, thresholds=threshold)
+    finally:
+        ds.close()
+    for p in paths:
+        print(f"wrote {p}")

@@ -1,0 +1,32 @@
+"""``wheelflat presets``: the wagon and track presets with their values, units, short names and sources."""
+
+from __future__ import annotations
+
+from ..params import presets
+from ..params.parameters import Contact
+from .app import app
+
+
+@app.command(name="presets")
+def list_presets() -> None:
+    """List wagon and track presets with their values, units, short names and sources."""
+    from ..params.registry import PARAMETERS
+
+    for group, title, table in (("wagon", "wagons", presets.WAGONS), ("track", "tracks", presets.TRACKS)):
+        print(f"{title}:")
+        for name, factory in table.items():
+            obj = factory()
+            print(f"  {name}  ({obj.source})")
+            for key, value in obj.to_dict().items():
+                if key in ("name", "source"):
+                    continue
+                p = PARAMETERS[f"{group}.{key}"]
+                unit = "" if p.unit == "-" else f" {p.unit}"
+                print(f"      {key} ({p.alias}) = {value:g}{unit}".ljust(52) + f"  {p.meaning}")
+    c = Contact()
+    ch = PARAMETERS["contact.hertz_constant"]
+    print("contact (default):")
+    print(f"      law = {c.law} (linear, Eq. 8, or hertz)")
+    print(f"      hertz_constant ({ch.alias}) = {c.hertz_constant:g} {ch.unit}".ljust(52) + "  seed paper, Sect. 3")
+    print("      stiffness (kH) = from Eqs. (9)-(10), kH = Qo / delta_o [N/m]; linear law only")
+    print("values are SI; --set takes the field or the short name (wagon.Mc=8000) and accepts units ('8 t').")

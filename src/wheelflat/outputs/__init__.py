@@ -1,0 +1,1 @@
+"""Outputs: the result object, what the track and the instruments read from a run, and the plots."""

@@ -1,0 +1,1 @@
+"""The seed paper: its claims and their reproduction."""

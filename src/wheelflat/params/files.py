@@ -1,0 +1,169 @@
+"""Parameter files and ``--set``: a user's own wagon, track, contact and solver settings, checked strictly.
+
+A parameter file is TOML with up to four tables, each optional::
+
+    [wagon]                     # base: a preset (default esx-loaded), then any field or short name, SI
+    preset = "esx-empty"
+    carbody_mass = 2600         # or "2.6 t"; Mc = 2600 works too
+    suspension = "link"         # the friction element's law: "coulomb" (the paper's) or "link"
+    ks = "25 MN/m"              # the link law's series stiffness
+    [track]
+    preset = "ballasted-concrete"
+    pad_stiffness = "150 MN/m^2"
+    [contact]
+    law = "hertz"
+    CH = 1.0e11
+    [solver]
+    dt = 5e-6
+    revolutions = 4
+
+``wheelflat sweep`` reads the same file, plus its ``[sweep]`` and ``[sweep.set]`` tables
+(:mod:`wheelflat.study.spec`). A key that belongs to no table, or to another table, is an error that names it
+and where it belongs; nothing is ignored. Values are SI numbers, or strings with a unit that is the
+parameter's SI unit with an SI prefix (``"1120 MN/m"``, ``"60 mm"``, ``"210 GPa"``).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+from . import presets
+from .parameters import Contact, ParameterError, SolverSettings, Track, Wagon
+from .registry import PARAMETERS, lookup, parse_quantity
+
+#: tables of a parameter file and the keys each takes besides the group's parameters
+TABLE_KEYS: dict[str, set[str]] = {
+    "wagon": {"preset", "name", "source", "suspension"},
+    "track": {"preset", "name", "source"},
+    "contact": {"law"},
+    "solver": {f.name for f in fields(SolverSettings)},
+}
+#: the sweep's own keys, and where they go
+SWEEP_KEYS = {"wagon", "speed", "flat_depth", "flat_length", "flat_shape", "flat_input", "contact", "set"}
+_SOLVER_UNITS = {"dt": "s", "revolutions": "rev", "memory": "s", "wavenumbers": "-", "max_wavenumber": "rad/m"}
+
+
+def read_toml(path: Path, flag: str = "--spec") -> dict[str, Any]:
+    """The TOML document at ``path``; a one-line error when it cannot be read or parsed."""
+    try:
+        text = Path(path).read_bytes().decode("utf-8-sig")  # a byte-order mark is not part of the TOML
+        return tomllib.loads(text)
+    except OSError as e:
+        raise ParameterError(f"{flag} {path}: cannot read it ({e.strerror})") from None
+    except UnicodeDecodeError as e:
+        raise ParameterError(f"{flag} {path}: not UTF-8 text, as TOML must be ({e.reason} at byte {e.start})") from None
+    except tomllib.TOMLDecodeError as e:
+        raise ParameterError(f"{flag} {path}: not valid TOML ({e})") from None
+    except RecursionError:
+        raise ParameterError(f"{flag} {path}: arrays or tables nested too deeply") from None
+
+
+def _where(key: str) -> str:
+    """Where a misplaced key belongs, for the error message."""
+    for p in PARAMETERS.values():
+        if key in (p.field, p.alias):
+            return f"[{p.group}] ({p.name}, {p.unit})"
+    if key in TABLE_KEYS["solver"]:
+        return "[solver]"
+    if key in SWEEP_KEYS:
+        return "[sweep] of a `wheelflat sweep` file" if key != "set" else "[sweep.set]"
+    return ""
+
+
+def _unknown(key: str, place: str, allowed: str) -> ParameterError:
+    belongs = _where(key)
+    hint = f"; it belongs in {belongs}" if belongs else f"; {place} takes {allowed}"
+    return ParameterError(f"unknown key {key!r} in {place}{hint}")
+
+
+@dataclass
+class Parameters:
+    """What a parameter file and ``--set`` give: presets, changed fields (SI) and solver settings."""
+
+    presets: dict[str, str | None] = field(default_factory=lambda: {"wagon": None, "track": None})
+    changes: dict[str, dict[str, Any]] = field(default_factory=lambda: {g: {} for g in ("wagon", "track", "contact")})
+    law: str | None = None
+    solver: dict[str, Any] = field(default_factory=dict)
+
+    def set(self, name: str, value: Any) -> None:
+        """Change one parameter, ``group.field`` or ``group.alias``, value SI or with a unit."""
+        p = lookup(name)
+        self.changes[p.group][p.field] = parse_quantity(p.name, value, p.unit)
+
+    def wagon(self, default: str = "esx-loaded") -> Wagon:
+        return self._build("wagon", self.presets["wagon"] or default)  # type: ignore[return-value]
+
+    def track(self, default: str = "ballasted-concrete") -> Track:
+        return self._build("track", self.presets["track"] or default)  # type: ignore[return-value]
+
+    def _build(self, group: str, preset: str) -> Wagon | Track:
+        base: Wagon | Track = presets.wagon(preset) if group == "wagon" else presets.track(preset)
+        ch = dict(self.changes[group])
+        params = {k: v for k, v in ch.items() if k not in ("name", "source")}
+        if params and "name" not in ch:
+            ch["name"] = f"{base.name} (changed: {', '.join(sorted(params))})"
+        return base.replace(**ch) if ch else base
+
+    def contact(self, law: str | None = None) -> Contact:
+        """The contact law ``law`` (else the file's, else linear) with the changed constants."""
+        chosen = law or self.law or "linear"
+        return Contact(law=chosen, **self.changes["contact"])  # type: ignore[arg-type]
+
+    def settings(self, **overrides: Any) -> SolverSettings:
+        return SolverSettings(**(self.solver | {k: v for k, v in overrides.items() if v is not None}))
+
+
+def parse_tables(doc: dict[str, Any], source: str, allow: frozenset[str] | set[str] = frozenset()) -> Parameters:
+    """The parameter tables of a TOML document; ``allow`` names further top-level keys the caller reads
+    itself (the sweep's ``[sweep]``). Anything else is an error naming the key and where it belongs."""
+    out = Parameters()
+    for key, value in doc.items():
+        if key in allow:
+            continue
+        if key == "track" and isinstance(value, str):  # the older form: track = "preset"
+            out.presets["track"] = value
+            continue
+        if key not in TABLE_KEYS:
+            if key == "sweep":
+                raise ParameterError(f"{source}: a [sweep] table is for `wheelflat sweep`, not `wheelflat run`")
+            belongs = _where(key)
+            where = f"; it belongs in {belongs}" if belongs else f"; the file takes [{'], ['.join(TABLE_KEYS)}]"
+            raise ParameterError(f"{source}: unknown top-level key {key!r}{where}")
+        if not isinstance(value, dict):
+            raise ParameterError(f"{source}: {key} must be a table [{key}], not {type(value).__name__}")
+        for k, v in value.items():
+            place = f"{source} [{key}]"
+            if key == "solver":
+                if k not in TABLE_KEYS["solver"]:
+                    raise _unknown(k, place, ", ".join(sorted(TABLE_KEYS["solver"])))
+                out.solver[k] = v if k == "wavenumbers" else parse_quantity(f"solver.{k}", v, _SOLVER_UNITS[k])
+            elif k == "preset" and key in ("wagon", "track"):
+                out.presets[key] = str(v)
+            elif k == "law" and key == "contact":
+                out.law = str(v)
+            elif (k in ("name", "source") and key in ("wagon", "track")) or (k == "suspension" and key == "wagon"):
+                out.changes[key][k] = str(v)
+            else:
+                try:
+                    p = lookup(f"{key}.{k}")
+                except ParameterError:
+                    known = ", ".join(sorted(TABLE_KEYS[key])) + ", or a parameter (`wheelflat presets`)"
+                    raise _unknown(k, place, known) from None
+                out.changes[key][p.field] = parse_quantity(p.name, v, p.unit)
+    return out
+
+
+def load_parameters(path: Path | None, sets: list[str] | None = None) -> Parameters:
+    """A ``run`` parameter file (or none) with the single-valued ``--set NAME=VALUE`` options applied."""
+    out = parse_tables(read_toml(path), f"--spec {path}") if path is not None else Parameters()
+    for item in sets or []:
+        name, eq, raw = item.partition("=")
+        if not eq or not raw.strip():
+            raise ParameterError(f"--set {item!r}: expected NAME=VALUE, e.g. wagon.k=2.0e6 or contact.kH='1120 MN/m'")
+        if "," in raw and not raw.strip().startswith(("'", '"')):
+            raise ParameterError(f"--set {item!r}: `wheelflat run` takes one value; a list of values is a sweep")
+        out.set(name, raw.strip().strip("'\""))
+    return out

@@ -1,0 +1,566 @@
+"""Model parameters as frozen dataclasses, SI units throughout.
+
+Every dataclass validates itself on construction: a bad value raises
+:class:`ParameterError` with a one-line message naming the parameter, its value
+with its unit, and the plausible range.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import numbers
+import struct
+from dataclasses import dataclass, field, fields, replace
+from typing import Any, ClassVar, Literal
+
+from ..errors import EnvironmentFault, NumericalError, ParameterError
+from .geometry import check_measured, chord_sagitta
+from .registry import check_range, of_group
+
+ContactLaw = Literal["linear", "hertz"]
+#: what a flat feeds the contact: its radial deviation at the nominal contact point, or the wheel centre's path
+FlatInput = Literal["raw", "trajectory"]
+FLAT_INPUTS = ("raw", "trajectory")
+
+
+__all__ = [
+    "FLAT_SHAPES", "AnyFlat", "Contact", "ContactLaw", "EnvironmentFault", "Flat", "FlatInput", "NewFlat",
+    "NumericalError", "ParameterError", "ProfileFlat", "RoundedFlat", "SolverSettings", "Track", "Wagon",
+    "check_range",
+]  # fmt: skip
+
+
+class Params:
+    """Shared helpers for the parameter dataclasses: each field that :mod:`wheelflat.registry` names (group
+    :attr:`_group`) is checked against its plausible range there."""
+
+    _group: ClassVar[str] = ""
+
+    @classmethod
+    def _names(cls) -> tuple[str, ...]:
+        """The field names, in order (a property of the class, found once: fields() is slow beside a run)."""
+        names = cls.__dict__.get("_field_names")
+        if names is None:
+            names = tuple(f.name for f in fields(cls))  # type: ignore[arg-type]
+            type.__setattr__(cls, "_field_names", names)
+        return names  # type: ignore[no-any-return]
+
+    def _check_fields(self) -> None:
+        """Check every registered field (in field order) against its range; a None is left to the class."""
+        table = of_group(self._group)
+        for name in self._names():
+            p = table.get(name)
+            value = getattr(self, name)
+            if p is not None and value is not None:
+                p.check(value)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a plain dict (each is a number, a string or None: no deep copy needed)."""
+        return {name: getattr(self, name) for name in self._names()}
+
+    def _store_checked(self) -> None:
+        """Keep the numbers as the plain Python floats and ints they were checked as: a numpy scalar or 0-d
+        array passes the checks but would not survive JSON (provenance, run.json) or hashing."""
+        for name in self._names():
+            value = getattr(self, name)
+            if type(value) is float or value is None or isinstance(value, str | bool):
+                continue
+            object.__setattr__(self, name, int(value) if name == "wavenumbers" else float(value))
+
+    def replace(self, **changes: Any) -> Any:
+        names = set(self._names())
+        unknown = set(changes) - names
+        if unknown:
+            raise ParameterError(
+                f"unknown parameter(s) {sorted(unknown)} for {type(self).__name__}; known: {sorted(names)}"
+            )
+        return replace(self, **changes)  # type: ignore[type-var]
+
+
+@dataclass(frozen=True)
+class Wagon(Params):
+    """One side of a wagon: the paper's quarter wagon (1/4 carbody over 1/2 wheelset with a friction
+    suspension, Sect. 2.1), or, with a ``wheelbase``, the two-axle half wagon (a carbody part in bounce and
+    pitch over two half wheelsets, each under its own suspension; :func:`wheelflat.model.vehicle.two_axle_wagon`).
+
+    Attributes
+    ----------
+    carbody_mass : Mc, the share of the carbody carried by the modelled wheels: 1/4 of it for the quarter
+        wagon, 1/2 for the two-axle one [kg]
+    wheel_mass : Mw, 1/2 of a wheelset [kg]
+    wheel_radius : R [m]
+    suspension_stiffness : k [N/m]
+    friction_static : mu_s, static coefficient of the suspension dry friction [-]
+    friction_kinetic : mu_c, kinetic coefficient [-]
+    gravity : g [m/s^2]; the paper uses 10
+    name, source : label and citation of the values
+    wheelbase : distance between the two axles [m]; None (the default) is the quarter wagon
+    carbody_pitch_inertia : the carbody part's moment of inertia in pitch about its centre [kg m^2], for
+        the two-axle wagon only; ``carbody_mass (wheelbase / 2)^2`` puts its mass over the axles
+    suspension : the friction element's law: ``"coulomb"`` (the paper's rigid element, the default) or
+        ``"link"`` (dry friction through a series stiffness: the UIC double-link / leaf-spring suspension as a
+        three-parameter model, :func:`wheelflat.model.vehicle.link_force`)
+    friction_series_stiffness : k_s of the link law [N/m], at least the suspension spring's; the link law only
+    """
+
+    carbody_mass: float
+    wheel_mass: float
+    wheel_radius: float
+    suspension_stiffness: float
+    friction_static: float
+    friction_kinetic: float
+    gravity: float = 10.0
+    name: str = "custom"
+    source: str = ""
+    wheelbase: float | None = None
+    carbody_pitch_inertia: float | None = None
+    suspension: str = "coulomb"
+    friction_series_stiffness: float | None = None
+
+    _group: ClassVar[str] = "wagon"
+
+    def __post_init__(self) -> None:
+        self._check_fields()
+        self._store_checked()
+        if (self.wheelbase is None) != (self.carbody_pitch_inertia is None):
+            given, missing = ("wheelbase", "carbody_pitch_inertia")[:: 1 if self.wheelbase is not None else -1]
+            raise ParameterError(
+                f"wagon.{given} is set but wagon.{missing} is not: a two-axle wagon needs both (a quarter "
+                "wagon neither)"
+            )
+        if self.wheelbase is not None and self.carbody_pitch_inertia is not None:
+            _check_two_axle(self)
+        _check_suspension(self)
+
+    @property
+    def wheels(self) -> int:
+        """The modelled wheels: 1 for the quarter wagon, 2 for the two-axle one [-]."""
+        return 1 if self.wheelbase is None else 2
+
+    @property
+    def static_load(self) -> float:
+        """Qo = (Mc / wheels + Mw) g, each wheel's static load, Eq. (1) [N]."""
+        return (self.carbody_mass / self.wheels + self.wheel_mass) * self.gravity
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a plain dict; a quarter wagon's without the two-axle fields (so that its canonical
+        form, and the keys of stored cases, stay what they were)."""
+        d = super().to_dict()
+        if self.wheelbase is None:
+            del d["wheelbase"], d["carbody_pitch_inertia"]
+        if self.suspension == "coulomb":
+            del d["suspension"], d["friction_series_stiffness"]
+        return d
+
+
+#: the friction element's laws (:attr:`Wagon.suspension`)
+SUSPENSION_LAWS = ("coulomb", "link")
+
+
+def _check_suspension(w: Wagon) -> None:
+    """Refuse a suspension law that is unknown, or a series stiffness that it would not use or that is softer
+    than the spring."""
+    if w.suspension not in SUSPENSION_LAWS:
+        raise ParameterError(
+            f"wagon.suspension = {w.suspension!r} is not one of 'coulomb' (the paper's rigid friction element) or "
+            "'link' (friction through a series stiffness, wagon.friction_series_stiffness [N/m])"
+        )
+    ks = w.friction_series_stiffness
+    if w.suspension == "coulomb" and ks is not None:
+        raise ParameterError(
+            f"wagon.friction_series_stiffness = {ks:g} N/m is the link law's and does nothing for the paper's rigid "
+            "element: choose the link law (wagon.suspension = 'link', CLI --suspension link) or drop it"
+        )
+    if w.suspension == "link":
+        if ks is None:
+            raise ParameterError(
+                "wagon.suspension = 'link' needs wagon.friction_series_stiffness [N/m], the friction element's own "
+                "stiffness (--set wagon.ks=VALUE)"
+            )
+        if ks < w.suspension_stiffness:
+            raise ParameterError(
+                f"wagon.friction_series_stiffness = {ks:g} N/m is below the suspension spring's "
+                f"{w.suspension_stiffness:g} N/m: a leaf spring sticking between its leaves is stiffer than sliding"
+            )
+
+
+def _check_two_axle(w: Wagon) -> None:
+    """Refuse a two-axle wagon whose axles or pitch inertia cannot be."""
+    assert w.wheelbase is not None and w.carbody_pitch_inertia is not None
+    if not w.wheelbase > 2 * w.wheel_radius:
+        raise ParameterError(
+            f"wagon.wheelbase = {w.wheelbase:g} m is not longer than the wheel's diameter {2 * w.wheel_radius:g} m "
+            "(two-axle wagons have 4-10 m)"
+        )
+    gyration = math.sqrt(w.carbody_pitch_inertia / w.carbody_mass)
+    if gyration > w.wheelbase:
+        raise ParameterError(
+            f"wagon.carbody_pitch_inertia = {w.carbody_pitch_inertia:g} kg m^2 is impossible for a carbody part of "
+            f"{w.carbody_mass:g} kg over a wheelbase of {w.wheelbase:g} m: its radius of gyration "
+            f"{gyration:.3g} m would put the mass beyond a wheelbase from the centre; plausible is about "
+            f"Mc (L^2 + H^2) / 12 for a box of length L ~ 2 x wheelbase, at most Mc wheelbase^2 = "
+            f"{w.carbody_mass * w.wheelbase**2:g} kg m^2"
+        )
+
+
+@dataclass(frozen=True)
+class Track(Params):
+    """Infinite Euler-Bernoulli rail on pad / sleeper mass / ballast, per unit length of rail.
+
+    Attributes
+    ----------
+    rail_modulus : E [Pa]
+    rail_inertia : I, second moment of area [m^4]
+    rail_mass : m [kg/m]
+    pad_stiffness : kp [N/m^2]
+    pad_damping : cp [N s/m^2]
+    sleeper_mass : ms [kg/m]
+    ballast_stiffness : kb [N/m^2]
+    ballast_damping : cb [N s/m^2]
+    sleeper_spacing : a, distance between sleeper centres [m]; only the rail-seat load (the pad's force per
+        unit length times a) depends on it, the supports being smeared
+    rail_section_modulus_head, rail_section_modulus_foot : elastic section moduli of the rail about its
+        horizontal neutral axis, I over the distance from it to the head's top and to the foot's bottom [m^3];
+        the bending stress at the head is -M / W_head and at the foot M / W_foot (tension positive, a sagging
+        moment M stretches the foot). Only the stresses depend on them; None (both) where the profile is not
+        known, and then the track has no stresses
+    """
+
+    rail_modulus: float
+    rail_inertia: float
+    rail_mass: float
+    pad_stiffness: float
+    pad_damping: float
+    sleeper_mass: float
+    ballast_stiffness: float
+    ballast_damping: float
+    sleeper_spacing: float = 0.6
+    name: str = "custom"
+    source: str = ""
+    rail_section_modulus_head: float | None = None
+    rail_section_modulus_foot: float | None = None
+
+    _group: ClassVar[str] = "track"
+
+    def __post_init__(self) -> None:
+        self._check_fields()
+        self._store_checked()
+        _check_section_moduli(self)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The fields as a plain dict; without the section moduli where they are not given (so that such a
+        track's canonical form, and the keys of its stored cases, stay what they were)."""
+        d = super().to_dict()
+        if self.rail_section_modulus_head is None:
+            del d["rail_section_modulus_head"], d["rail_section_modulus_foot"]
+        return d
+
+    @property
+    def has_stresses(self) -> bool:
+        """Whether the rail's section moduli are given, and with them its bending stresses."""
+        return self.rail_section_modulus_head is not None
+
+    @property
+    def bending_stiffness(self) -> float:
+        """EI [N m^2]."""
+        return self.rail_modulus * self.rail_inertia
+
+    def dynamics_dict(self) -> dict[str, Any]:
+        """The parameters the track's dynamics depend on (the kernels' keys): not its labels, nor the sleeper
+        spacing, which only scales the rail-seat load."""
+        return {k: v for k, v in self.to_dict().items() if k not in TRACK_STATICS}
+
+    @property
+    def static_foundation_stiffness(self) -> float:
+        """kp kb / (kp + kb): pad and ballast in series [N/m^2]."""
+        return self.pad_stiffness * self.ballast_stiffness / (self.pad_stiffness + self.ballast_stiffness)
+
+
+#: the track's fields its dynamics do not depend on: labels, and what only scales a reading (the sleeper
+#: spacing the rail-seat load, the section moduli the stresses)
+TRACK_STATICS = ("name", "source", "sleeper_spacing", "rail_section_modulus_head", "rail_section_modulus_foot")
+
+#: the rail heights that a rail's section moduli may imply, I / W_head + I / W_foot [m]: from light rails
+#: (30E1, 108 mm) to the heaviest and to grooved tram rails (about 190 mm), with a margin
+RAIL_HEIGHTS = (0.05, 0.3)
+
+
+def _check_section_moduli(t: Track) -> None:
+    """Refuse one section modulus without the other, or moduli that do not fit the rail's second moment."""
+    head, foot = t.rail_section_modulus_head, t.rail_section_modulus_foot
+    if (head is None) != (foot is None):
+        given, missing = ("head", "foot")[:: 1 if head is not None else -1]
+        raise ParameterError(
+            f"track.rail_section_modulus_{given} is set but track.rail_section_modulus_{missing} is not: the "
+            "rail's stresses need both (W_head, W_foot [m^3])"
+        )
+    if head is None or foot is None:
+        return
+    height = t.rail_inertia / head + t.rail_inertia / foot
+    if not RAIL_HEIGHTS[0] <= height <= RAIL_HEIGHTS[1]:
+        raise ParameterError(
+            f"track.rail_section_modulus_head = {head:g} m^3 and _foot = {foot:g} m^3 with track.rail_inertia = "
+            f"{t.rail_inertia:g} m^4 make a rail {height * 1e3:.0f} mm high (I / W_head + I / W_foot); plausible is "
+            f"{RAIL_HEIGHTS[0] * 1e3:.0f} to {RAIL_HEIGHTS[1] * 1e3:.0f} mm: set the moduli of the rail whose I it "
+            "is (UIC 60: I 3055 cm^4, W_head 335.5 cm^3, W_foot 377.4 cm^3)"
+        )
+
+
+@dataclass(frozen=True)
+class Contact(Params):
+    """Wheel/rail contact (Eqs. 8-11).
+
+    Attributes
+    ----------
+    law : ``"linear"`` (Eq. 8 with kH = Qo/delta_o) or ``"hertz"`` (Q = CH delta^(3/2))
+    hertz_constant : CH [N/m^1.5]
+    stiffness : kH override for the linear law [N/m]; ``None`` takes Eqs. (9)-(10)
+    """
+
+    law: ContactLaw = "linear"
+    hertz_constant: float = 11.86e10
+    stiffness: float | None = None
+
+    _group: ClassVar[str] = "contact"
+
+    def __post_init__(self) -> None:
+        if self.law not in ("linear", "hertz"):
+            raise ParameterError(f"contact.law = {self.law!r} is not one of 'linear', 'hertz'")
+        self._check_fields()
+        if self.stiffness is not None and self.law == "hertz":
+            raise ParameterError(
+                f"contact.stiffness = {float(self.stiffness):g} N/m (kH) is the linear law's stiffness and does "
+                "nothing for the hertz law, which takes contact.hertz_constant (CH) [N/m^1.5]"
+            )
+        self._store_checked()
+
+
+def _check_input(value: object, shape: str) -> None:
+    if value not in FLAT_INPUTS:
+        raise ParameterError(
+            f"flat.input = {value!r} is not one of 'raw' (the radial deviation at the nominal contact point) or "
+            f"'trajectory' (the wheel centre's path over the {shape} flat)"
+        )
+
+
+class _Flat(Params):
+    """What the flat shapes share: their registry group, their name, and a canonical form that says which
+    shape it is."""
+
+    _group: ClassVar[str] = "flat"
+    #: the shape's name (``--flat-shape``)
+    shape: ClassVar[str] = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"shape": self.shape} | super().to_dict()
+
+    def _check_shape(self, *names: str) -> None:
+        """Check the named sizes, the angle and the input; keep plain floats."""
+        table = of_group("flat")
+        for name in names:
+            table[name].check(getattr(self, name))
+        angle = getattr(self, "angle", math.pi)
+        hint = ""
+        if isinstance(angle, int | float) and not isinstance(angle, bool) and 2 * math.pi < angle <= 360:
+            hint = f"is it in degrees? {angle:g} deg = {math.radians(angle):.4g} rad (the API takes radians)"
+        table["angle"].check(angle, hint)
+        _check_input(self.input, self.shape)  # type: ignore[attr-defined]
+        self._store_checked()
+
+
+@dataclass(frozen=True)
+class Flat(_Flat):
+    """Wheel flat of the paper, Eq. (12): r = e/2 (1 - cos(pi x0 / l)) over 0 <= x0 <= 2l.
+
+    Attributes
+    ----------
+    depth : e [m]
+    length : 2l, the whole length of the flat [m]
+    input : ``"raw"`` (default: the profile fed straight into the contact, as the paper does) or
+        ``"trajectory"`` (the path of the wheel centre over it, :mod:`wheelflat.inputs.wheel_profile`)
+    angle : the wheel's rotation from the start at which the flat's centre meets the rail [rad]; pi, half a
+        revolution, as Eqs. (13)-(15) have it
+    """
+
+    depth: float = 0.2e-3
+    length: float = 60e-3
+    input: FlatInput = "raw"
+    angle: float = math.pi
+
+    shape: ClassVar[str] = "cosine"
+
+    def __post_init__(self) -> None:
+        _check_depth_length(self)
+        self._check_shape()
+
+
+def _check_depth_length(flat: Flat | RoundedFlat) -> None:
+    table = of_group("flat")
+    for name in ("depth", "length"):
+        value = getattr(flat, name)
+        swapped = ""
+        if name == "depth" and isinstance(value, int | float) and isinstance(flat.length, int | float):
+            if value > flat.length:
+                swapped = "are depth and length swapped?"
+        table[name].check(value, swapped)
+    if flat.depth > flat.length:
+        raise ParameterError(
+            f"flat.depth = {flat.depth * 1e3:g} mm is larger than flat.length = {flat.length * 1e3:g} mm; "
+            "are depth and length swapped?"
+        )
+
+
+@dataclass(frozen=True)
+class NewFlat(_Flat):
+    """A new flat: the chord of length L cut from the wheel circle, as a wheel slide leaves it (issue 14).
+
+    Its depth is the chord's sagitta, ``R - sqrt(R^2 - (L/2)^2)``, which the wheel's radius sets
+    (:func:`wheelflat.params.geometry.chord_sagitta`): 0.90 mm for 60 mm on the Esx wheel (R = 0.5 m).
+
+    Attributes
+    ----------
+    length : L, the chord [m]
+    input : ``"trajectory"`` (default: the wheel centre's path, pivoting on the edges) or ``"raw"``
+    angle : the wheel's rotation at which the chord's middle meets the rail [rad]; default pi
+    """
+
+    length: float = 60e-3
+    input: FlatInput = "trajectory"
+    angle: float = math.pi
+
+    shape: ClassVar[str] = "new"
+
+    def __post_init__(self) -> None:
+        self._check_shape("length")
+
+
+@dataclass(frozen=True)
+class RoundedFlat(_Flat):
+    """A worn flat: the edges of a new flat rounded off by traffic, ``delta = d/2 (1 - cos(2 pi s / L))`` over
+    the arc 0 <= s <= L of the circumference (the haversine flat of Wu & Thompson, J. Sound Vib. 251 (2002)
+    115-139; the paper's Eq. 12 is the same curve).
+
+    It differs from the paper's :class:`Flat` in what it is fed through by default: the wheel centre's path.
+    :meth:`worn_from` gives the rounded flat a new flat of chord L0 turns into when it keeps its depth and
+    grows to the length L (the relation commonly attributed to Wu & Thompson 2002, not yet checked against
+    their text).
+
+    Attributes
+    ----------
+    depth : d [m]
+    length : L, along the circumference [m]
+    input : ``"trajectory"`` (default) or ``"raw"``
+    angle : the wheel's rotation at which its middle meets the rail [rad]; default pi
+    """
+
+    depth: float = 0.9e-3
+    length: float = 100e-3
+    input: FlatInput = "trajectory"
+    angle: float = math.pi
+
+    shape: ClassVar[str] = "rounded"
+
+    def __post_init__(self) -> None:
+        _check_depth_length(self)
+        self._check_shape()
+
+    @classmethod
+    def worn_from(cls, new_length: float, length: float, wheel_radius: float, **kw: Any) -> RoundedFlat:
+        """The rounded flat of length ``length`` [m] that a new flat of chord ``new_length`` [m] wears into on a
+        wheel of radius ``wheel_radius`` [m], keeping its depth, the chord's sagitta [m]."""
+        of_group("flat")["length"].check(new_length)
+        if not 0 < new_length < 2 * wheel_radius:
+            raise ParameterError(
+                f"new flat length = {new_length * 1e3:g} mm is not shorter than the wheel's diameter "
+                f"{2 * wheel_radius * 1e3:g} mm"
+            )
+        if length < new_length:
+            raise ParameterError(
+                f"flat.length = {length * 1e3:g} mm is shorter than the new flat's {new_length * 1e3:g} mm: a flat "
+                "grows longer as its edges wear"
+            )
+        return cls(depth=chord_sagitta(wheel_radius, new_length), length=length, **kw)
+
+
+@dataclass(frozen=True)
+class ProfileFlat(_Flat):
+    """A measured out-of-round wheel: the depth of the tread below the nominal circle sampled around the whole
+    wheel (:func:`wheelflat.inputs.profile_csv.read_profile` reads it from a CSV file; any number of defects).
+
+    Attributes
+    ----------
+    angles : sample angles from the point in contact at the start, increasing over [0, 2 pi) [rad]
+    depths : depth below the nominal circle at each angle, >= 0 [m]; linear between samples, periodic
+    input : ``"trajectory"`` (default) or ``"raw"``
+    source : where it came from (the file's name), for the provenance
+    file_sha256 : SHA-256 of the file read [hex], or "" for a profile given as arrays
+    """
+
+    angles: tuple[float, ...] = field(default=(), repr=False)
+    depths: tuple[float, ...] = field(default=(), repr=False)
+    input: FlatInput = "trajectory"
+    source: str = ""
+    file_sha256: str = ""
+
+    shape: ClassVar[str] = "profile"
+
+    def __post_init__(self) -> None:
+        a, d = check_measured(self.angles, self.depths)
+        object.__setattr__(self, "angles", tuple(float(x) for x in a))
+        object.__setattr__(self, "depths", tuple(float(x) for x in d))
+        _check_input(self.input, self.shape)
+
+    @property
+    def sha256(self) -> str:
+        """SHA-256 of the samples as float64 [hex]: what the case is, whatever file it came from."""
+        return samples_sha256(self.angles, self.depths)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"shape": self.shape, "input": self.input, "samples": len(self.angles), "sha256": self.sha256,
+                "source": self.source, "file_sha256": self.file_sha256}  # fmt: skip
+
+
+def samples_sha256(*columns: tuple[float, ...]) -> str:
+    """SHA-256 of sampled columns, one after another, as little-endian float64 [hex] (a measured profile's
+    identity, whatever file it came from)."""
+    h = hashlib.sha256()
+    for values in columns:
+        h.update(struct.pack(f"<{len(values)}d", *values))
+    return h.hexdigest()
+
+
+#: the flat shapes by name (``--flat-shape``)
+FLAT_SHAPES: dict[str, type[Flat] | type[NewFlat] | type[RoundedFlat] | type[ProfileFlat]] = {
+    "cosine": Flat, "new": NewFlat, "rounded": RoundedFlat, "profile": ProfileFlat,
+}  # fmt: skip
+AnyFlat = Flat | NewFlat | RoundedFlat | ProfileFlat
+
+
+@dataclass(frozen=True)
+class SolverSettings(Params):
+    """Settings of the time marching and of the track Green's function.
+
+    Attributes
+    ----------
+    dt : time step [s]
+    revolutions : simulated window in wheel revolutions [-] (one impact per revolution)
+    memory : length of the track Green's function kept in the convolution [s]
+    wavenumbers : number of Gauss nodes of the wavenumber integral [-]
+    max_wavenumber : upper end of the wavenumber integral [rad/m]; beyond it the rail
+        responds quasi-statically and is added in closed form
+    """
+
+    dt: float = 1e-5
+    revolutions: float = 2.0
+    memory: float = 0.1
+    wavenumbers: int = 768
+    max_wavenumber: float = 300.0
+
+    _group: ClassVar[str] = "solver"
+
+    def __post_init__(self) -> None:
+        self._check_fields()
+        if not isinstance(self.wavenumbers, numbers.Integral) or isinstance(self.wavenumbers, bool):
+            raise ParameterError(f"solver.wavenumbers = {self.wavenumbers!r} must be a whole number")
+        self._store_checked()

@@ -1,0 +1,418 @@
+"""One name per quantity: every scalar parameter of a case with its symbol, unit, plausible range and meaning.
+
+The parameter dataclasses (:mod:`wheelflat.params.parameters`) validate their fields against :data:`QUANTITIES`; every
+place that names a parameter (``--set`` and TOML files, the dataset units of a study, ``wheelflat
+presets``, the unit-tagged values ``"1120 MN/m"``, docs/parameters.md) reads it from here. Imports nothing
+heavy and nothing of wheelflat but its errors.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from ..errors import ParameterError
+
+
+def check_range(name: str, value: float, unit: str, lo: float, hi: float, hint: str = "") -> float:
+    """Return ``float(value)`` if it is finite and in ``[lo, hi]``, else raise :class:`ParameterError`.
+
+    Parameters
+    ----------
+    name : parameter name as the user knows it
+    value : the value [unit]
+    unit : unit string shown in the message
+    lo, hi : plausible bounds [unit]
+    hint : extra text appended to the message (e.g. a unit-prefix hint)
+    """
+    if isinstance(value, bool | str):
+        raise ParameterError(f"{name} = {value!r} is not a number (expected {unit})")
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} = {value!r} is not a number (expected {unit})") from None
+    if not math.isfinite(v) or not lo <= v <= hi:
+        msg = f"{name} = {v:g} {unit} is outside the plausible range [{lo:g}, {hi:g}] {unit}"
+        if hint and math.isfinite(v):
+            msg += f"; {hint}"
+        raise ParameterError(msg)
+    return v
+
+
+def prefix_hint(value: float, typical: float, unit: str) -> str:
+    """Suggest a unit-prefix slip when ``value`` is a power of 1e3 away from ``typical``."""
+    if value <= 0:
+        return ""
+    ratio = typical / value
+    for factor, word in ((1e3, "1e3"), (1e6, "1e6"), (1e9, "1e9"), (1e-3, "1e-3"), (1e-6, "1e-6")):
+        if 0.1 < ratio / factor < 10:
+            return f"did you mean {value * factor:g} {unit} (off by a factor {word})?"
+    return ""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A scalar parameter of a case or of the solver.
+
+    Attributes
+    ----------
+    group : ``wagon``, ``track``, ``contact`` (settable by ``--set``), ``flat``, ``rail``, ``case`` or
+        ``solver``
+    field : field name of the group's dataclass (``case.speed``: the scenario's speed)
+    alias : short name accepted by ``--set`` (the paper's symbol)
+    unit : SI unit as written in messages and help texts
+    cf_unit : the unit in UDUNITS form, for the datasets' ``units`` attributes
+    meaning : what it is, with the per-metre reading of the track's values
+    lo, hi : the plausible range [unit]; a value outside it is refused
+    typical : a typical value [unit], for the hint at a unit-prefix slip (None: no hint)
+    display_unit, display_scale : the unit the command line and the messages speak where it is not SI
+        (``mm``, 1e3 for the flat's sizes); a value [display_unit] = display_scale x value [unit]
+    """
+
+    group: str
+    field: str
+    alias: str
+    unit: str
+    cf_unit: str
+    meaning: str
+    lo: float
+    hi: float
+    typical: float | None = None
+    display_unit: str = ""
+    display_scale: float = 1.0
+
+    @property
+    def name(self) -> str:
+        return f"{self.group}.{self.field}"
+
+    @property
+    def settable(self) -> bool:
+        """True for the model parameters that ``--set`` and parameter files change."""
+        return self.group in GROUPS
+
+    def check(self, value: object, hint: str = "") -> float:
+        """``float(value)`` if it is a finite number in the plausible range, else a one-line
+        :class:`ParameterError` naming the parameter, its value with its unit and the range."""
+        if type(value) is float or type(value) is int:  # the common case, checked without building a message
+            if self.lo <= value <= self.hi:  # a nan fails this too
+                return float(value)
+        if not self.display_unit:
+            if not hint and self.typical is not None and not isinstance(value, bool | str):
+                try:
+                    hint = prefix_hint(float(value), self.typical, self.unit)  # type: ignore[arg-type]
+                except (TypeError, ValueError):
+                    pass  # not a number: check_range says so
+            return check_range(self.name, value, self.unit, self.lo, self.hi, hint)  # type: ignore[arg-type]
+        try:
+            v = float(value)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            raise ParameterError(f"{self.name} = {value!r} is not a number (expected {self.unit})") from None
+        shown, s = v * self.display_scale, self.display_scale
+        if not (math.isfinite(v) and self.lo <= v <= self.hi):
+            raise ParameterError(
+                f"{self.name} = {shown:g} {self.display_unit} ({v:g} {self.unit}) is outside the plausible range "
+                f"[{self.lo * s:g}, {self.hi * s:g}] {self.display_unit}" + (f"; {hint}" if hint else "")
+            )
+        return v
+
+
+# group, field, alias, unit, UDUNITS unit, meaning, lo, hi, typical (prefix hint)
+_TABLE: list[tuple[str, str, str, str, str, str, float, float, float | None]] = [
+    (
+        "wagon",
+        "carbody_mass",
+        "Mc",
+        "kg",
+        "kg",
+        "the carbody's share carried by the modelled wheels (1/4 of it: quarter wagon; 1/2: two-axle)",
+        50.0,
+        50e3,
+        None,
+    ),
+    ("wagon", "wheel_mass", "Mw", "kg", "kg", "1/2 of a wheelset", 100.0, 3e3, None),
+    ("wagon", "wheel_radius", "R", "m", "m", "nominal rolling radius", 0.2, 0.7, 0.5),
+    ("wagon", "suspension_stiffness", "k", "N/m", "N m-1", "suspension spring, per wheel", 1e4, 1e9, 2.57e6),
+    ("wagon", "friction_static", "mu_s", "-", "1", "static coefficient of the suspension dry friction", 0.0, 1.0, None),
+    (
+        "wagon",
+        "friction_kinetic",
+        "mu_c",
+        "-",
+        "1",
+        "kinetic coefficient of the suspension dry friction",
+        0.0,
+        1.0,
+        None,
+    ),
+    ("wagon", "gravity", "g", "m/s^2", "m s-2", "acceleration of gravity", 9.0, 10.5, None),
+    # two-axle wagons: UIC 571-1 standard ones have 4.85-5.4 m (Es types), the longest two-axle ones about 10 m;
+    # the wagon checks besides that the wheelbase is longer than the wheel's diameter
+    ("wagon", "wheelbase", "2a", "m", "m", "distance between the axles (two-axle wagon)", 1.0, 20.0, None),
+    (
+        "wagon",
+        "carbody_pitch_inertia",
+        "Jc",
+        "kg m^2",
+        "kg m2",
+        "pitch inertia of the carbody part about its centre (two-axle wagon)",
+        100.0,
+        1e7,
+        None,
+    ),
+    (
+        "wagon",
+        "friction_series_stiffness",
+        "ks",
+        "N/m",
+        "N m-1",
+        "stiffness in series with the dry friction (the link law, wagon.suspension = link)",
+        1e4,
+        1e12,
+        None,
+    ),
+    ("track", "rail_modulus", "E", "Pa", "Pa", "Young's modulus of the rail steel", 150e9, 230e9, 210e9),
+    ("track", "rail_inertia", "I", "m^4", "m4", "second moment of area of one rail", 1e-6, 1e-4, 3.055e-5),
+    ("track", "rail_mass", "m", "kg/m", "kg m-1", "rail mass per metre of rail", 20.0, 120.0, None),
+    (
+        "track",
+        "pad_stiffness",
+        "kp",
+        "N/m^2",
+        "N m-2",
+        "rail-pad stiffness per metre of rail (N/m per m)",
+        1e6,
+        1e10,
+        1.2e8,
+    ),
+    ("track", "pad_damping", "cp", "N s/m^2", "N s m-2", "rail-pad damping per metre of rail", 0.0, 1e7, None),
+    (
+        "track",
+        "sleeper_mass",
+        "ms",
+        "kg/m",
+        "kg m-1",
+        "sleeper mass per metre of rail (half sleeper / spacing)",
+        1.0,
+        2e3,
+        None,
+    ),
+    (
+        "track",
+        "ballast_stiffness",
+        "kb",
+        "N/m^2",
+        "N m-2",
+        "ballast stiffness per metre of rail (N/m per m)",
+        1e6,
+        1e10,
+        1.0e8,
+    ),
+    ("track", "ballast_damping", "cb", "N s/m^2", "N s m-2", "ballast damping per metre of rail", 0.0, 1e7, None),
+    (
+        "track",
+        "sleeper_spacing",
+        "a",
+        "m",
+        "m",
+        "distance between sleeper centres: the rail-seat load is the pad force per metre times it (the model's "
+        "supports are smeared, so it enters nothing else)",
+        0.3,
+        1.0,
+        0.6,
+    ),
+    (
+        "track",
+        "rail_section_modulus_head",
+        "Wh",
+        "m^3",
+        "m3",
+        "elastic section modulus of the rail at its head, I over the head's distance from the neutral axis: the "
+        "head's bending stress is -M / Wh (only the stresses depend on it)",
+        2e-5,
+        2e-3,
+        3.355e-4,
+    ),
+    (
+        "track",
+        "rail_section_modulus_foot",
+        "Wf",
+        "m^3",
+        "m3",
+        "elastic section modulus of the rail at its foot: the foot's bending stress is M / Wf, tension under a "
+        "sagging moment (only the stresses depend on it)",
+        2e-5,
+        2e-3,
+        3.774e-4,
+    ),
+    (
+        "contact",
+        "hertz_constant",
+        "CH",
+        "N/m^1.5",
+        "N m-1.5",
+        "Hertz constant, Q = CH delta^(3/2) (Eq. 10)",
+        1e9,
+        1e12,
+        1.186e11,
+    ),
+    (
+        "contact",
+        "stiffness",
+        "kH",
+        "N/m",
+        "N m-1",
+        "linear contact stiffness, overrides Eqs. (9)-(10)",
+        1e7,
+        1e11,
+        1.1e9,
+    ),
+    ("solver", "dt", "dt", "s", "s", "time step", 1e-7, 1e-3, None),
+    ("solver", "revolutions", "rev", "rev", "1", "simulated window in wheel revolutions", 0.05, 200.0, None),
+    (
+        "solver",
+        "memory",
+        "memory",
+        "s",
+        "s",
+        "length of the track Green's function kept in the convolution",
+        1e-3,
+        2.0,
+        None,
+    ),
+    ("solver", "wavenumbers", "wavenumbers", "-", "1", "Gauss nodes of the wavenumber integral", 64, 20_000, None),
+    ("solver", "max_wavenumber", "kmax", "rad/m", "rad m-1", "upper end of the wavenumber integral", 20.0, 5e3, None),
+]
+# with the unit the command line speaks: group, field, alias, unit, UDUNITS, meaning, lo, hi, display, scale
+_DISPLAYED: list[tuple[str, str, str, str, str, str, float, float, str, float]] = [
+    ("flat", "depth", "e", "m", "m", "depth of the flat, Eq. (12)", 0.0, 5e-3, "mm", 1e3),
+    ("flat", "length", "2l", "m", "m", "whole length of the flat, Eq. (12)", 1e-3, 0.3, "mm", 1e3),
+    # pi: the paper's flat, met after half a revolution; the flat must lie clear of the start's contact point
+    # (wheelflat.model.checks.check_case), and a number above 2 pi is refused with a hint that it may be degrees
+    (
+        "flat",
+        "angle",
+        "theta_f",
+        "rad",
+        "rad",
+        "wheel rotation at which the flat's centre meets the rail",
+        0.0,
+        2 * math.pi,
+        "deg",
+        180 / math.pi,
+    ),
+    # rail defects (wheelflat.inputs.rail): a dipped joint's total angle of 2 alpha up to 60 mrad (Jenkins et al. 1974
+    # measured up to about 20 mrad), lengths from a squat's few cm to a dip of some metres, positions along
+    # the track from the flat's first impact (x = 0), within a run's reach
+    ("rail", "angle", "2alpha", "rad", "rad", "total angle of a dipped joint", 0.0, 0.06, "mrad", 1e3),
+    ("rail", "depth", "d", "m", "m", "depth of a rail-head dip or squat", 0.0, 5e-3, "mm", 1e3),
+    ("rail", "length", "L", "m", "m", "length of a rail defect along the track", 0.01, 10.0, "m", 1.0),
+    ("rail", "position", "x0", "m", "m", "track position of a rail defect's centre", -50.0, 1000.0, "m", 1.0),
+    # (0.1, 120] m/s, the low end open: checked by wheelflat.model.checks.check_case with its km/h hint
+    ("case", "speed", "V", "m/s", "m s-1", "running speed", 0.1, 120.0, "km/h", 3.6),
+]
+
+#: every parameter, canonical name ``group.field`` -> :class:`Parameter`
+QUANTITIES: dict[str, Parameter] = {f"{r[0]}.{r[1]}": Parameter(*r) for r in _TABLE} | {
+    f"{g}.{f}": Parameter(g, f, a, u, cf, m, lo, hi, None, du, ds) for g, f, a, u, cf, m, lo, hi, du, ds in _DISPLAYED
+}
+#: the groups whose parameters ``--set`` and parameter files change
+GROUPS = ("wagon", "track", "contact")
+#: the model parameters that ``--set`` changes, ``group.field`` -> :class:`Parameter`
+PARAMETERS: dict[str, Parameter] = {k: p for k, p in QUANTITIES.items() if p.settable}
+
+
+_BY_GROUP: dict[str, dict[str, Parameter]] = {}
+for _p in QUANTITIES.values():
+    _BY_GROUP.setdefault(_p.group, {})[_p.field] = _p
+
+
+def of_group(group: str) -> dict[str, Parameter]:
+    """The parameters of one group by field name (``of_group("flat")["depth"]``); empty for an unknown group."""
+    return _BY_GROUP.get(group, {})
+
+
+def lookup(name: str) -> Parameter:
+    """``wagon.k`` or ``wagon.suspension_stiffness`` -> its :class:`Parameter`; raise for an unknown name."""
+    group, _, field = name.strip().partition(".")
+    if group not in GROUPS or not field:
+        raise ParameterError(f"unknown parameter {name!r}: use GROUP.NAME with GROUP one of {', '.join(GROUPS)}")
+    for p in PARAMETERS.values():
+        if p.group == group and field in (p.field, p.alias):
+            return p
+    known = ", ".join(f"{p.field} ({p.alias})" for p in PARAMETERS.values() if p.group == group)
+    raise ParameterError(f"unknown parameter {name!r}; {group} has {known}")
+
+
+def markdown_table() -> str:
+    """docs/parameters.md: every parameter with its symbol, unit, plausible range and meaning."""
+    lines = [
+        "# Parameters",
+        "",
+        "Generated from `wheelflat.params.registry` (`python -m wheelflat.params.registry > docs/parameters.md`); a "
+        "test checks",
+        "that this file is what the registry says. Values are SI; `--set GROUP.NAME=VALUE` takes the field or",
+        "its symbol for the groups wagon, track and contact, with an optional unit (`wagon.Mc='8 t'`). A value",
+        "outside the plausible range is refused in one line naming it.",
+        "",
+        "| name | symbol | unit | plausible range | meaning |",
+        "|---|---|---|---|---|",
+    ]
+    for p in QUANTITIES.values():
+        unit = p.unit if not p.display_unit else f"{p.unit} (CLI: {p.display_unit})"
+        lines.append(f"| `{p.name}` | {p.alias} | {unit} | [{p.lo:g}, {p.hi:g}] | {p.meaning} |")
+    return "\n".join(lines) + "\n"
+
+
+_PREFIXES = {"G": 1e9, "M": 1e6, "k": 1e3, "c": 1e-2, "m": 1e-3, "u": 1e-6}
+_VALUE_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(\S.*?)?\s*$")
+
+
+def unit_factor(given: str, unit: str) -> float | None:
+    """Factor from ``given`` to the SI ``unit`` when ``given`` is ``unit`` with an SI prefix on its first
+    symbol (``MN/m`` -> ``N/m``: 1e6; ``mm`` -> ``m``: 1e-3; ``cm^4`` -> ``m^4``: 1e-8; ``GPa`` -> ``Pa``),
+    else None."""
+    g = given.replace(" ", "")
+    u = unit.replace(" ", "")
+    if g == u:
+        return 1.0
+    if unit == "kg" and g == "t":
+        return 1e3
+    if len(g) > 1 and g[0] in _PREFIXES and g[1:] == u:
+        power = re.match(r"^[A-Za-z]+\^([0-9.]+)", u)
+        return float(_PREFIXES[g[0]] ** (float(power.group(1)) if power else 1.0))
+    return None
+
+
+def parse_quantity(name: str, value: object, unit: str) -> float:
+    """A number [unit], from a number or a string with an optional unit: ``"1120 MN/m"`` -> 1.12e9.
+
+    A unit that is not ``unit`` with an SI prefix is refused, naming the parameter and its unit.
+    """
+    if isinstance(value, bool):
+        raise ParameterError(f"{name} = {value!r} is not a number (expected {unit})")
+    if isinstance(value, int | float):
+        return float(value)
+    if not isinstance(value, str):
+        raise ParameterError(f"{name} = {value!r} is not a number (expected {unit})")
+    m = _VALUE_UNIT.match(value)
+    if m is None:
+        try:
+            v = float(value)  # nan, inf: refused by the range checks with their own message
+        except ValueError:
+            raise ParameterError(f"{name} = {value!r} is not a number (expected {unit})") from None
+        return v
+    number, given = float(m.group(1)), m.group(2)
+    if not given:
+        return number
+    factor = unit_factor(given, unit)
+    if factor is None:
+        raise ParameterError(
+            f"{name} = {value!r}: unit {given!r} is not {unit} nor {unit} with an SI prefix (G M k c m u)"
+        )
+    out = number * factor
+    return float(f"{out:.15g}") if math.isfinite(out) else out  # 1120 * 1e6 without binary noise
+
+
+if __name__ == "__main__":  # python -m wheelflat.params.registry > docs/parameters.md
+    print(markdown_table(), end="")

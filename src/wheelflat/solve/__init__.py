@@ -1,0 +1,1 @@
+"""Solvers: the short reference march and the compiled marches checked against it."""

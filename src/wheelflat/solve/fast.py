@@ -1,0 +1,201 @@
+"""Fast solver: the reference algorithm compiled with numba, with the recursive track memory.
+
+Contract: ``march_fast(system, memory, keep_series=True)`` takes what
+:func:`wheelflat.solve.reference.march_reference` takes and returns the same raw series, plus ``"metrics"``
+accumulated during the march; ``solve_fast(...)`` takes the arguments of
+:func:`wheelflat.solve.reference.solve_reference`. With ``keep_series=False`` only the metrics are kept (memory
+independent of the window). Each step does the same arithmetic as the reference solver over the same
+compiled arrays (velocity Verlet, implicit contact, the stuck set's constraint forces, stick/slip events
+placed in the step; :mod:`wheelflat.model.vehicle`): only the rail history differs, the near weights as a direct
+sum and the tail as the recursion of :mod:`wheelflat.track.memory` instead of the truncated direct convolution.
+Tests hold it to the reference: with the same track memory, to 1e-12.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from typing import Any
+
+import numpy as np
+
+from ..model.checks import check_series_memory
+from ..model.metrics import solver_metrics, wagon_metrics
+from ..model.scenario import Scenario
+from ..model.system import System, compile_system, named_series, pair_offsets
+from ..params.parameters import Contact, Flat, NumericalError, ParameterError, SolverSettings, Track, Wagon
+from ..track.cross_kernel import cross_kernel
+from ..track.kernel import TrackKernel, track_kernel
+from ..track.memory import TrackMemory
+from .array_loop import FORCE_SERIES, SERIES, any_arguments, march_any, series_blocks
+from .layout_loop import layout_arguments, layout_of, loop_for
+from .loop_parts import (
+    KEEP_ALL,
+    KEEP_FORCES,
+    KEEP_NONE,
+    M_ACC,
+    M_BAD_STEP,
+    M_DQMAX,
+    M_FIRST_A,
+    M_FIRST_Q,
+    M_LAST_A,
+    M_LAST_Q,
+    M_LOSS,
+    M_LOSS_COUNT,
+    M_LOSS_LONGEST,
+    M_QMAX,
+    M_QMIN,
+    M_SLIPPED,
+    M_TRANSITIONS,
+    N_METRICS,
+)
+from .quarter_loop import is_quarter, march_quarter, quarter_arguments
+
+#: a march of more steps than this runs in a thread that Ctrl-C can stop (a compiled loop holds off signals)
+THREAD_STEPS = 2_000_000
+
+
+def _loop(system: System, memory: TrackMemory, any_layout: bool = False) -> tuple[Any, tuple[Any, ...]]:
+    """The compiled loop for this system's layout and its arguments (after n, dt)."""
+    memory.check_wheels(system.vehicle.n_wheels)
+    if is_quarter(system) and not any_layout:
+        return march_quarter, quarter_arguments(system, memory)
+    layout = None if any_layout else layout_of(system)
+    if layout is not None:
+        return loop_for(layout), layout_arguments(system, memory)
+    return march_any, any_arguments(system, memory)
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the time loop for the argument types :func:`solve_fast` uses,
+    with a one-step march on a small case; workers forked afterwards inherit the machine code."""
+    from ..params import presets
+
+    # a flat of no depth: a window without a passage of it is no reason for a warning
+    scenario = Scenario(presets.wagon("esx-loaded"), presets.track("ballasted-concrete"), Contact(), Flat(0.0), 10.0)
+    system = compile_system(scenario, SolverSettings(revolutions=0.05))
+    memory = TrackMemory.single(np.full(2, 1e-9), np.zeros(1, complex), np.zeros(1, complex))
+    loop, args = _loop(system, memory)
+    loop(1, system.dt, *args, 0, series_blocks(system, 1), KEEP_NONE, np.zeros(N_METRICS), np.zeros(1, dtype=np.bool_))
+
+
+def _run_march(loop: Any, n: int, *args: Any) -> None:
+    """``loop(n, *args)``; a long one in a thread (the loop releases the GIL), so that Ctrl-C, which only
+    the main thread receives, raises KeyboardInterrupt within a few ms: the loop is told to stop, and
+    waited for, so that nothing is left running."""
+    stop = np.zeros(1, dtype=np.bool_)
+    if n <= THREAD_STEPS or threading.current_thread() is not threading.main_thread():
+        loop(n, *args, stop)
+        return
+    worker = threading.Thread(target=loop, args=(n, *args, stop), name="wheelflat-march", daemon=True)
+    worker.start()
+    try:
+        while worker.is_alive():
+            worker.join(0.2)
+    except BaseException:
+        stop[0] = True
+        worker.join()
+        raise
+
+
+def march_fast(
+    system: System, memory: TrackMemory, keep_series: bool = True, any_layout: bool = False,
+    forces_only: bool = False,
+) -> dict[str, Any]:  # fmt: skip
+    """March ``system`` with ``memory``'s near weights and exponential tail; see the module docstring.
+
+    The quarter wagon runs on :mod:`wheelflat.solve.quarter_loop`, every other layout on the loop generated for it
+    (:mod:`wheelflat.solve.layout_loop`) or, where that takes no such layout, on :mod:`wheelflat.solve.array_loop`;
+    ``any_layout=True`` runs the array loop whatever the layout (the tests hold the loops to the reference).
+    ``forces_only`` (with ``keep_series``): of the series, only the contact forces and the accelerations
+    (:data:`wheelflat.solve.array_loop.FORCE_SERIES`, what a signal study's instruments read), the same values.
+    """
+    n, dt = system.steps, system.dt
+    keep = KEEP_NONE if not keep_series else KEEP_FORCES if forces_only else KEEP_ALL
+    series = series_blocks(system, n + 1 if keep_series else 1, keep)
+    veh = system.vehicle
+    metrics = np.zeros((veh.n_wheels, N_METRICS))
+    extra = np.zeros(len(veh.observed) - veh.n_wheels)
+    loop, args = _loop(system, memory, any_layout)
+    out_arrays = (metrics[0],) if loop is march_quarter else (metrics, extra)
+    _run_march(loop, n, dt, *args, system.passages.complete, series, keep, *out_arrays)
+    if metrics[0, M_BAD_STEP] >= 0:
+        step = int(metrics[0, M_BAD_STEP])
+        raise NumericalError(f"non-finite state at step {step} (t = {step * dt:.6g} s)")
+    wheels = [
+        solver_metrics(
+            m[M_QMAX],
+            m[M_QMIN],
+            m[M_DQMAX],
+            m[M_LOSS] * dt,
+            m[M_LOSS_LONGEST] * dt,
+            int(m[M_LOSS_COUNT]),
+            m[M_ACC],
+            bool(m[M_SLIPPED]),
+            int(m[M_TRANSITIONS]),
+            system.passages.complete,
+            (m[M_FIRST_Q], m[M_FIRST_A]),
+            (m[M_LAST_Q], m[M_LAST_A]),
+        )  # fmt: skip
+        for m in metrics
+    ]
+    out: dict[str, Any] = {"metrics": wagon_metrics(wheels, extra.tolist())}
+    if keep_series:
+        out["t"] = np.arange(n + 1) * dt
+        for name, block in zip(SERIES, series, strict=True):
+            if keep == KEEP_ALL or name in FORCE_SERIES:
+                out[name] = np.ascontiguousarray(block.T)
+        out["dQ"] = out["Q"] - system.contacts.static_load[:, None]
+    return out
+
+
+def solve_fast(
+    *,
+    wagon: Wagon,
+    track: Track,
+    contact: Contact,
+    flat: Flat,
+    speed: float,
+    settings: SolverSettings,
+    kernel: TrackKernel | None = None,
+    keep_series: bool = True,
+) -> dict[str, Any]:
+    """Simulate one run with the fast solver (see the module docstring for the contract).
+
+    Parameters
+    ----------
+    wagon, track, contact, flat : model parameters (SI)
+    speed : V [m/s]
+    settings : time step [s], window [rev], Green's function settings
+    kernel : a precomputed :class:`TrackKernel` for (track, speed, dt), else from the cache
+    keep_series : False keeps only the metrics (no arrays of the window's length)
+    """
+    system = compile_system(Scenario(wagon, track, contact, flat, speed), settings)
+    return solve_system(system, kernel, keep_series)
+
+
+def fast_memory(system: System, point: TrackKernel) -> TrackMemory:
+    """The fast solver's track memory: the point kernel, and for several wheels each pair's fitted kernel at its
+    distance (:func:`wheelflat.track.cross_kernel.cross_kernel`) assembled (:meth:`TrackMemory.assembled`)."""
+    offsets = pair_offsets(system.scenario.wagon)
+    if len(offsets) == 1:
+        return point.memory
+    s, track, V = system.settings, system.scenario.track, system.speed
+    kernels = [[point if d == 0.0 else cross_kernel(track, V, s, d) for d in row] for row in offsets]
+    return TrackMemory.assembled([[(k.near, k.poles, k.residues) for k in row] for row in kernels])
+
+
+def solve_system(
+    system: System, kernel: TrackKernel | None = None, keep_series: bool = True, forces_only: bool = False
+) -> dict[str, Any]:
+    """:func:`solve_fast` for a compiled :class:`System`: its track kernel from the cache (or ``kernel``), the
+    march, the series named (with ``forces_only``, those :func:`march_fast` keeps then)."""
+    settings, speed = system.settings, system.speed
+    if keep_series:
+        check_series_memory(system.steps, settings)
+    if kernel is None:
+        kernel = track_kernel(system.scenario.track, speed, settings)
+    elif not (math.isclose(kernel.dt, settings.dt) and math.isclose(kernel.speed, speed)):
+        raise ParameterError(f"track kernel is for dt={kernel.dt:g} s, V={kernel.speed:g} m/s, not this run")
+    raw = march_fast(system, fast_memory(system, kernel), keep_series, forces_only=forces_only)
+    return named_series(system, raw) if keep_series else raw

@@ -1,0 +1,183 @@
+"""Speed advice (issue 16): the highest speed at which a wagon with a flat keeps a quantity below a threshold.
+
+Contract
+--------
+``speed_limit(case, settings, quantity, threshold, speeds, resolution)`` runs ``case`` (a
+:class:`wheelflat.model.scenario.Scenario`) at each speed of the grid ``speeds`` [m/s], lowest first, and finds the
+first grid speed at which ``quantity`` (a metric of :data:`LIMIT_QUANTITIES`, SI) reaches ``threshold`` (SI);
+it then bisects between that speed and the grid speed below it until the bracket is no wider than
+``resolution`` [m/s]. The limit is the bracket's lower end: the highest speed found at which the quantity stays
+below the threshold at every speed of the range up to it, as a wagon running to the workshop passes through
+the lower speeds too. The quantity need not grow with the speed (the seed paper's Fig. 8: the peak force has
+maxima at low speeds for the empty wagon): a peak narrower than the grid's step between two grid speeds below
+the limit can be missed, so the step is a parameter and is stated with the answer.
+
+Published thresholds are quoted in the docs with their source; none is a default.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..model.metrics import METRICS
+from ..model.scenario import Scenario
+from ..params.parameters import ParameterError, SolverSettings
+
+#: the metrics a speed limit can be set on, each with the unit a threshold is given in and its factor to SI
+LIMIT_QUANTITIES = {
+    "contact_force_max_N": ("kN", 1e3),
+    "dynamic_force_max_N": ("kN", 1e3),
+    "rail_bending_moment_max_N_m": ("kN m", 1e3),
+    "rail_seat_load_max_N": ("kN", 1e3),
+    "rail_foot_stress_max_Pa": ("MPa", 1e6),
+    "rail_head_compression_max_Pa": ("MPa", 1e6),
+    "carbody_acceleration_max_m_s2": ("m/s^2", 1.0),
+}
+
+
+def limit_quantity(name: str) -> str:
+    """A metric of :data:`LIMIT_QUANTITIES` from its JSON key or its name without the unit (``contact_force_max``)."""
+    for key in LIMIT_QUANTITIES:
+        if name in (key, METRICS[key].name):
+            return key
+    raise ParameterError(f"--quantity = {name!r} is not one of {', '.join(METRICS[k].name for k in LIMIT_QUANTITIES)}")
+
+
+@dataclass(frozen=True)
+class SpeedLimit:
+    """A speed limit and the runs that found it.
+
+    Attributes
+    ----------
+    speed_limit_km_h : the highest speed found below the threshold at every speed up to it [km/h]; None when
+        the lowest speed of the range already reaches it
+    resolution_km_h : the width of the final bracket: the threshold is reached within this above the limit
+        [km/h]; 0 where the range's top is below the threshold (the limit is then the range's top)
+    quantity : the metric's JSON key
+    threshold : the threshold in ``threshold_unit``
+    threshold_unit : kN, kN m or m/s^2
+    reached : whether the threshold is reached within the range
+    grid_step_km_h : the grid's step [km/h]
+    curve : (speed [km/h], value [SI]) of every run, by speed
+    """
+
+    speed_limit_km_h: float | None
+    resolution_km_h: float
+    quantity: str
+    threshold: float
+    threshold_unit: str
+    reached: bool
+    grid_step_km_h: float
+    curve: list[tuple[float, float]] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``wheelflat limit --json`` object."""
+        return {
+            "speed_limit_km_h": self.speed_limit_km_h,
+            "resolution_km_h": self.resolution_km_h,
+            "quantity": self.quantity,
+            "threshold": self.threshold,
+            "threshold_unit": self.threshold_unit,
+            "reached": self.reached,
+            "grid_step_km_h": self.grid_step_km_h,
+            "curve": [{"speed_km_h": v, self.quantity: q} for v, q in self.curve],
+        }
+
+    def plot(self, ax: Any = None) -> Any:
+        """The quantity against the speed, the threshold drawn, the limit marked; returns the figure."""
+        from ..outputs.plots import pyplot
+
+        plt = pyplot()
+        if ax is None:
+            fig, ax = plt.subplots(figsize=(7, 4.5))
+        else:
+            fig = ax.figure
+        unit, factor = LIMIT_QUANTITIES[self.quantity]
+        v = [c[0] for c in self.curve]
+        q = [c[1] / factor for c in self.curve]
+        ax.plot(v, q, "o-", ms=3, label=METRICS[self.quantity].meaning)
+        ax.axhline(self.threshold, color="C3", ls="--", lw=1.0, label=f"threshold {self.threshold:g} {unit}")
+        if self.speed_limit_km_h is not None:
+            ax.axvline(self.speed_limit_km_h, color="k", lw=0.8,
+                       label=f"limit {self.speed_limit_km_h:.1f} km/h (+{self.resolution_km_h:.2g})")  # fmt: skip
+        ax.set_xlabel("speed [km/h]")
+        ax.set_ylabel(f"{METRICS[self.quantity].name} [{unit}]")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        return fig
+
+
+def static_value(case: Scenario, quantity: str) -> float:
+    """What ``quantity`` is without a flat at rest [SI]: a threshold at or below it is never kept."""
+    from ..track.response import static_loads_response
+
+    wagon = case.wagon
+    if quantity == "contact_force_max_N":
+        return wagon.static_load
+    if quantity.startswith("rail_"):
+        from ..model.system import wheel_positions
+        from ..track.response import rail_stress
+
+        x = wheel_positions(wagon)
+        q = "pad_force" if quantity == "rail_seat_load_max_N" else "moment"
+        value = float(max(static_loads_response(case.track, 0.0, [wagon.static_load] * len(x), x, x, q)))
+        if quantity == "rail_seat_load_max_N":
+            return value * case.track.sleeper_spacing
+        if quantity == "rail_bending_moment_max_N_m":
+            return value
+        return abs(float(rail_stress(case.track, value, "foot" if "foot" in quantity else "head")))
+    return 0.0
+
+
+def speed_limit(
+    case: Scenario, settings: SolverSettings, quantity: str, threshold: float, speeds: list[float],
+    resolution: float,
+) -> SpeedLimit:  # fmt: skip
+    """The speed limit of ``case`` (module docstring); ``threshold`` in SI, ``speeds`` and ``resolution`` [m/s]."""
+    from ..api import simulate_scenario
+
+    if quantity not in LIMIT_QUANTITIES:
+        raise ParameterError(f"quantity {quantity!r} is not one of {', '.join(LIMIT_QUANTITIES)}")
+    unit, factor = LIMIT_QUANTITIES[quantity]
+    static = static_value(case, quantity)
+    if not threshold > static:
+        raise ParameterError(
+            f"--threshold = {threshold / factor:g} {unit} is not above the quantity's static value "
+            f"{static / factor:.4g} {unit} (no flat, at rest): it is reached at any speed; give a higher threshold"
+        )
+    if len(speeds) < 2 or any(b <= a for a, b in zip(speeds, speeds[1:], strict=False)):
+        raise ParameterError("the speeds of a limit's grid are at least two, rising")
+    if not resolution > 0:
+        raise ParameterError(f"--resolution = {resolution * 3.6:g} km/h: a resolution is above 0")
+    metrics_only = METRICS[quantity].accumulates != "series"
+    curve: dict[float, float] = {}
+
+    def value(v: float) -> float:
+        if v not in curve:
+            r = simulate_scenario(case.replace(speed=v), settings, metrics_only=metrics_only)
+            curve[v] = float(r.metrics[quantity])
+        return curve[v]
+
+    step = (speeds[-1] - speeds[0]) / (len(speeds) - 1)
+    above = next((i for i, v in enumerate(speeds) if value(v) >= threshold), None)
+
+    def result(limit: float | None, width: float, reached: bool) -> SpeedLimit:
+        def kmh(v: float) -> float:
+            return round(v * 3.6, 9)  # m/s back to the km/h they were given in, without the round-off
+
+        return SpeedLimit(None if limit is None else kmh(limit), kmh(width), quantity, threshold / factor, unit,
+                          reached, kmh(step), sorted((kmh(v), q) for v, q in curve.items()))  # fmt: skip
+
+    if above is None:
+        return result(speeds[-1], 0.0, False)
+    if above == 0:
+        return result(None, 0.0, True)
+    lo, hi = speeds[above - 1], speeds[above]
+    while hi - lo > resolution:
+        mid = 0.5 * (lo + hi)
+        if value(mid) >= threshold:
+            hi = mid
+        else:
+            lo = mid
+    return result(lo, hi - lo, True)

@@ -1,0 +1,285 @@
+"""Sweep specifications: which parameters take which values, from the command line or a TOML file.
+
+Values are given as comma-separated lists (``10,40,120``) or inclusive ranges ``start:stop:step``
+(``10:120:10``). The basic axes speak the CLI's units (speed km/h, flat sizes mm); ``--set`` takes any
+scalar model parameter by name, in SI units (``wagon.k=2.0e6,2.57e6``).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..params import presets
+from ..params.files import Parameters, parse_tables, read_toml
+from ..params.parameters import SUSPENSION_LAWS, Contact, ParameterError, SolverSettings
+from ..params.registry import lookup, parse_quantity
+
+#: basic axes: name -> (long name, unit)
+BASIC_AXES: dict[str, tuple[str, str]] = {
+    "wagon": ("wagon preset", ""),
+    "speed": ("running speed", "km/h"),
+    "flat_depth": ("flat depth e", "mm"),
+    "flat_length": ("flat length 2l", "mm"),
+    "contact": ("contact law", ""),
+}
+
+#: axes a study has only where they are given (its dataset keeps the dimensions it had without them)
+OPTIONAL_AXES: dict[str, tuple[str, str]] = {
+    "flat_shape": ("flat shape (cosine, new, rounded)", ""),
+    "flat_input": ("what the flat feeds the contact (raw, trajectory)", ""),
+}
+#: every named axis (not a --set parameter): its long name and unit
+NAMED_AXES = BASIC_AXES | OPTIONAL_AXES
+#: the axes whose values are names, not numbers
+NAME_AXES = ("wagon", "contact", "flat_shape", "flat_input")
+#: the shapes a study sweeps (a measured profile is one wheel, not a size to sweep)
+SWEPT_SHAPES = ("cosine", "new", "rounded")
+
+NOT_SCALAR = {"name", "source", "law"}
+
+
+def canonical_parameter(name: str) -> str:
+    """``wagon.k`` -> ``wagon.suspension_stiffness``; raise for an unknown name."""
+    try:
+        return lookup(name).name
+    except ParameterError as e:
+        raise ParameterError(str(e).replace("unknown parameter", "unknown sweep parameter", 1)) from None
+
+
+#: most values one axis may have (a range with a slipped step would otherwise build a list for minutes)
+MAX_AXIS_VALUES = 100_000
+
+
+def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
+    """Values of one axis from ``a,b,c``, ``start:stop:step`` (inclusive), a list or a scalar.
+
+    A value of another type (a boolean, a table, a date, a list inside the list) is refused, and so is an axis
+    of more than :data:`MAX_AXIS_VALUES` values, before its list is built.
+    """
+    if isinstance(text, list):
+        values: list[Any] = list(text)
+        bad = [v for v in values if isinstance(v, bool) or not isinstance(v, int | float | str)]
+        if bad:
+            raise ParameterError(f"--{name}: {bad[0]!r} ({type(bad[0]).__name__}) is not a number or a name")
+    elif isinstance(text, bool) or not isinstance(text, int | float | str):
+        raise ParameterError(
+            f"--{name} = {text!r} ({type(text).__name__}): give a list [a, b], a range 'start:stop:step' or a number"
+        )
+    elif isinstance(text, int | float):
+        values = [text]
+    else:
+        text = text.strip()
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise ParameterError(f"--{name} = {text!r}: a range is start:stop:step")
+            try:
+                start, stop, step = (float(p) for p in parts)
+            except ValueError:
+                raise ParameterError(f"--{name} = {text!r}: start, stop and step must be numbers") from None
+            if not (math.isfinite(start) and math.isfinite(stop)):
+                raise ParameterError(f"--{name} = {text!r}: start and stop must be finite numbers")
+            if step == 0 or not math.isfinite(step):
+                raise ParameterError(f"--{name} = {text!r}: the step must be a finite non-zero number")
+            if (stop - start) * step < 0:
+                raise ParameterError(f"--{name} = {text!r}: the step {step:g} goes away from the stop {stop:g}")
+            count = (stop - start) / step + 1e-9
+            if count >= MAX_AXIS_VALUES:
+                raise ParameterError(
+                    f"--{name} = {text!r} gives {math.floor(count) + 1:.3g} values, more than {MAX_AXIS_VALUES:,} "
+                    "an axis may have"
+                )
+            n = int(math.floor(count)) + 1
+            values = [round(start + i * step, 12) for i in range(n)]
+        else:
+            values = [v.strip() for v in text.split(",") if v.strip()]
+    if not values:
+        raise ParameterError(f"--{name} = {text!r} gives no values")
+    if len(values) > MAX_AXIS_VALUES:
+        raise ParameterError(f"--{name}: {len(values):,} values, more than {MAX_AXIS_VALUES:,} an axis may have")
+    if name in NAME_AXES:
+        names = [str(v) for v in values]
+        allowed = {"flat_shape": SWEPT_SHAPES, "flat_input": ("raw", "trajectory")}.get(name)
+        bad = [v for v in names if allowed is not None and v not in allowed]
+        if bad:
+            raise ParameterError(f"--{name.replace('_', '-')} = {bad[0]!r} is not one of {', '.join(allowed or ())}")
+        if len(set(names)) != len(names):
+            raise ParameterError(f"--{name.replace('_', '-')}: repeated values in {text!r}")
+        return names
+    unit = None if name in NAMED_AXES else lookup(canonical_parameter(name)).unit  # values may carry units
+    out = []
+    for v in values:
+        try:
+            x = parse_quantity(name, v, unit) if unit is not None else float(v)
+        except ParameterError:
+            raise
+        except (TypeError, ValueError):
+            raise ParameterError(f"--{name}: {v!r} is not a number") from None
+        if not math.isfinite(x):
+            raise ParameterError(f"--{name}: {v!r} is not finite")
+        out.append(x)
+    if len(set(out)) != len(out):
+        raise ParameterError(f"--{name}: repeated values in {text!r}")
+    return out
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A cartesian product of axes over base parameters.
+
+    Attributes
+    ----------
+    axes : name -> values, in order; basic axes (:data:`BASIC_AXES`, CLI units) then set parameters (SI)
+    track : track preset name
+    settings : solver settings for every case
+    base : fixed changes of every case, ``group.field`` -> value (SI; a parameter file's tables), applied
+        to the presets before the axes' values
+    """
+
+    axes: dict[str, list[Any]]
+    track: str = "ballasted-concrete"
+    settings: SolverSettings = SolverSettings()
+    base: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for w in self.axes["wagon"]:
+            presets.wagon(w)
+        presets.track(self.track)
+        for law in self.axes["contact"]:
+            Contact(law=law)
+        for name in self.axes:
+            if name not in NAMED_AXES:
+                canonical_parameter(name)
+        if "new" in self.axes.get("flat_shape", ()) and len(self.axes["flat_depth"]) > 1:
+            raise ParameterError(
+                "--flat-depth with --flat-shape new: a new flat's depth follows from its length (the chord's "
+                "sagitta); study the depths of the other shapes in a study of their own"
+            )
+        for name, value in self.base.items():
+            group, _, fld = name.partition(".")
+            if name == "wagon.suspension":
+                if value not in SUSPENSION_LAWS:
+                    raise ParameterError(f"wagon.suspension = {value!r} is not one of {', '.join(SUSPENSION_LAWS)}")
+            elif fld not in ("name", "source"):
+                canonical_parameter(name)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(len(v) for v in self.axes.values())
+
+    @property
+    def size(self) -> int:
+        return math.prod(self.shape)
+
+    def cases(self) -> list[dict[str, Any]]:
+        """Every case as {axis: value}, in row-major order of the axes."""
+        names = list(self.axes)
+        return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*self.axes.values())]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"axes": self.axes, "track": self.track, "settings": self.settings.to_dict(), "base": self.base}
+
+
+DEFAULTS: dict[str, list[Any]] = {
+    "wagon": ["esx-loaded"],
+    "speed": [120.0],
+    "flat_depth": [0.2],
+    "flat_length": [60.0],
+    "contact": ["linear"],
+}
+
+
+def build_spec(
+    *,
+    spec_file: Path | None = None,
+    options: dict[str, str | None] | None = None,
+    sets: list[str] | None = None,
+    track: str | None = None,
+    settings: dict[str, Any] | None = None,
+    suspension: str | None = None,
+) -> SweepSpec:
+    """Combine a TOML sweep file with command-line options (options win).
+
+    The file is a parameter file (:mod:`wheelflat.params.files`: ``[wagon]``, ``[track]``, ``[contact]``,
+    ``[solver]``, whose values are fixed for every case) plus a ``[sweep]`` table with the basic axes as
+    lists or range strings and an optional ``[sweep.set]`` table of ``"group.name" = [values]``. A key in
+    the wrong place, or in none, is an error naming it and where it belongs. ``suspension`` (the friction
+    element's law for every case, as ``[wagon] suspension``) is fixed, not an axis: the link law needs its
+    series stiffness, which the paper's rigid element refuses, so the two laws are studied separately.
+    """
+    doc = read_toml(spec_file) if spec_file is not None else {}
+    source = f"--spec {spec_file}"
+    base: Parameters = parse_tables(doc, source, allow={"sweep"})
+    sweep = doc.get("sweep", {})
+    if not isinstance(sweep, dict):
+        raise ParameterError(f"{source}: sweep must be a table [sweep], not {type(sweep).__name__}")
+    sweep = dict(sweep)
+    file_sets = sweep.pop("set", {})
+    if not isinstance(file_sets, dict):
+        raise ParameterError(f'{source}: [sweep] set must be a table [sweep.set] of "group.name" = [values]')
+    for key in sweep:
+        if key not in NAMED_AXES:
+            hint = f"known: {', '.join(NAMED_AXES)}"
+            try:
+                p = lookup(key) if "." in key else None
+            except ParameterError:
+                p = None
+            if p is not None:
+                hint = f'a parameter axis goes in [sweep.set] as "{p.name}" = [values]'
+            raise ParameterError(f"{source}: unknown key {key!r} in [sweep]; {hint}")
+    options = options or {}
+    # within the file, a value given twice is an error; the command line wins over the file, as everywhere
+    if base.presets["wagon"] and "wagon" in sweep:
+        raise ParameterError(f"{source}: the wagon is given twice, by [wagon] preset and by [sweep] wagon")
+    if base.law and "contact" in sweep:
+        raise ParameterError(f"{source}: the contact law is given twice, by [contact] law and by [sweep] contact")
+    defaults = DEFAULTS | {
+        k: [v] for k, v in (("wagon", base.presets["wagon"]), ("contact", base.law)) if v is not None
+    }
+    axes: dict[str, list[Any]] = {}
+    for name in BASIC_AXES:
+        given = options.get(name)
+        raw = given if given is not None else sweep.get(name, defaults[name])
+        axes[name] = parse_values(name, raw)
+    for name in OPTIONAL_AXES:
+        given = options.get(name)
+        if given is not None or name in sweep:
+            axes[name] = parse_values(name, given if given is not None else sweep[name])
+    if not isinstance(file_sets, dict) or any(isinstance(v, dict) for v in file_sets.values()):
+        raise ParameterError(f'{source}: [sweep.set] takes "group.name" = [values], not tables')
+    for where, pairs in (
+        (f"{source} [sweep.set]", list(file_sets.items())),
+        ("--set", [(i.partition("=")[0].strip(), i) for i in sets or []]),
+    ):
+        seen: dict[str, str] = {}
+        for name, raw in pairs:
+            if where == "--set":
+                item = raw
+                _, eq, raw = item.partition("=")
+                if not eq:
+                    raise ParameterError(f"--set {item!r}: expected NAME=VALUES, e.g. wagon.k=2.0e6,2.57e6")
+            canonical = canonical_parameter(name)
+            if canonical in seen:
+                raise ParameterError(f"{where}: {canonical} is given twice, as {seen[canonical]} and as {name}")
+            seen[canonical] = name
+            axes[canonical] = parse_values(name, raw)  # the command line's --set wins over the file's
+    fixed = {f"{g}.{k}": v for g, ch in base.changes.items() for k, v in ch.items()}
+    if suspension is not None:  # the command line wins over the file's [wagon] suspension
+        fixed["wagon.suspension"] = suspension
+    if "contact.stiffness" in axes or "contact.stiffness" in fixed:
+        if "hertz" in axes["contact"]:
+            raise ParameterError(
+                "contact.stiffness (kH) is the linear law's stiffness and does nothing for the hertz cases of the "
+                "contact axis: sweep the two laws separately"
+            )
+    solver = base.solver | (settings or {})
+    try:
+        s = SolverSettings(**solver)
+    except TypeError as e:
+        raise ParameterError(f"solver settings: {e}") from None
+    track_name = track or base.presets["track"] or "ballasted-concrete"
+    return SweepSpec(axes=axes, track=track_name, settings=s, base=fixed)

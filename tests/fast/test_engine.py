@@ -62,9 +62,16 @@ def test_the_array_loop_is_the_reference_step(law, wagon, speed_kmh, depth_mm):
     ref = march_reference(system, memory)
     fast = march_fast(system, memory, any_layout=True)
     quarter = march_fast(system, memory)
+    generated = march_fast(system, memory, generated=True)  # the template's loop for the quarter's layout
     assert bool(np.any(~ref["stuck"])) == (wagon == "esx-empty")
     _close(ref, fast)
     _close(quarter, fast)
+    _close(generated, fast)
+    for got, want in zip([generated["metrics"], *generated["metrics"]["wheels"]],
+                         [quarter["metrics"], *quarter["metrics"]["wheels"]], strict=True):  # fmt: skip
+        for key, value in want.items():
+            if key != "wheels":
+                assert got[key] == (pytest.approx(value, rel=SAME_ARITHMETIC) if isinstance(value, float) else value)
     for key in ("stick_to_slip_transitions", "contact_loss_count", "flat_passages"):
         assert fast["metrics"][key] == ref["metrics"][key], key
     assert fast["metrics"]["contact_force_max_N"] == pytest.approx(ref["metrics"]["contact_force_max_N"], rel=1e-12)
@@ -168,7 +175,7 @@ def test_the_stuck_set_solve_is_lapacks_answer_and_the_same_in_both_loops():
     on random coupling matrices G = B M^-1 B^T of 2..6 elements, to 1e-12 relative (their condition
     numbers stay below ~1e3, so round-off is ~1e-13 at worst); the compiled twin gives bitwise the same."""
     from wheelflat.model.vehicle import solve_small
-    from wheelflat.solve.array_loop import _solve_small
+    from wheelflat.solve.array_loop import compiled_solve_small
 
     rng = np.random.default_rng(5)
     for n in range(2, 7):
@@ -180,7 +187,7 @@ def test_the_stuck_set_solve_is_lapacks_answer_and_the_same_in_both_loops():
             x_py = [0.0] * n
             solve_small(G.ravel().tolist(), b.tolist(), x_py, n)  # G row by row
             x_nb = np.zeros(n)
-            _solve_small(G.ravel().copy(), b.copy(), x_nb, n)
+            compiled_solve_small(G.ravel().copy(), b.copy(), x_nb, n)
             assert np.allclose(x_py, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
             assert np.array_equal(np.asarray(x_py), x_nb)
 

@@ -506,8 +506,8 @@ def test_compiled_code_is_cached_under_a_key_of_every_source_file(tmp_path):
     assert _jit.source_key(tmp_path) not in (key, changed)
     folder = _jit.cache_folder()
     assert folder.endswith(f"wheelflat-{_jit.source_key()}")
-    for func in (memory.history, memory.commit, fast_any.march_any, fast_any._solve_small, fast_quarter.march_quarter,
-                 contact.solve_contact):  # fmt: skip
+    for func in (memory.history, memory.commit, fast_any.march_any, fast_any.compiled_solve_small,
+                 fast_quarter.march_quarter, contact.solve_contact):  # fmt: skip
         assert func._cache._cache_path.startswith(folder), func
 
 

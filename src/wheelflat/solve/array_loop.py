@@ -39,24 +39,20 @@ from .loop_parts import (
     CHECK_EVERY,
     KEEP_ALL,
     KEEP_FORCES,
-    M_ACC,
     M_BAD_STEP,
-    M_DQMAX,
     M_FIRST_Q,
     M_LAST_A,
-    M_LOSS,
-    M_LOSS_COUNT,
-    M_LOSS_LONGEST,
-    M_QMAX,
-    M_QMIN,
-    M_SLIPPED,
-    M_TRANSITIONS,
+    N_TALLY,
     along_path,
-    close_impact,
+    put_tally,
+    tally_end,
+    tally_of,
+    tally_start,
+    tally_step,
 )
 
-_solve_small = njit(cache=True, nogil=True)(solve_small)
-_link_force = njit(cache=True, nogil=True)(link_force)
+compiled_solve_small = njit(cache=True, nogil=True)(solve_small)
+compiled_link_force = njit(cache=True, nogil=True)(link_force)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -94,7 +90,7 @@ def _solve_stuck(
     for p in range(ns):
         for q in range(ns):
             g[p * ns + q] = coupling[idx[p], idx[q]]
-    _solve_small(g, rhs, lam, ns)
+    compiled_solve_small(g, rhs, lam, ns)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -115,7 +111,7 @@ def _deflections(
         N[e] = max(preload[e] + stiffness[e] * ue, 0.0)  # Eq. (4)
         if not math.isinf(series_k[e]):  # the link law
             was = stuck[e]
-            link[e], stuck[e], direction[e] = _link_force(
+            link[e], stuck[e], direction[e] = compiled_link_force(
                 series_k[e], ue, slider[e], N[e], mu_stick[e], mu_k[e], stuck[e], direction[e], check
             )
             if was and not stuck[e]:
@@ -227,7 +223,7 @@ def _along(shape: np.ndarray, mass: np.ndarray, coupling: np.ndarray, e: int, x:
 # The events of a step, out of the loop's line: they are rare, and written inline their code made every
 # step slower (the compiler keeps less of the state in registers around it).
 @njit(cache=True, nogil=True)
-def _breakaway(
+def breakaway(
     e: int, dt: float, veh: tuple, observed: np.ndarray, now: tuple, start: tuple, scratch: tuple, work_arrays: tuple,
     event_acc: np.ndarray,
 ) -> None:  # fmt: skip
@@ -256,12 +252,12 @@ def _breakaway(
 
 
 @njit(cache=True, nogil=True)
-def _restick(
+def restick(
     e: int, v_end: float, dt: float, veh: tuple, observed: np.ndarray, now: tuple, start: tuple, scratch: tuple,
     work_arrays: tuple, event_acc: np.ndarray,
 ) -> None:  # fmt: skip
     """vehicle.step: slipping element e's relative velocity (``v_end`` at the step's end) came to rest inside
-    the step: it sticks, or its slip reverses at once. ``now`` and ``start`` as :func:`_breakaway` has them."""
+    the step: it sticks, or its slip reverses at once. ``now`` and ``start`` as :func:`breakaway` has them."""
     mass, shape, _, _, _, _, coupling, _, _, _ = veh
     z, v, a, dQ, stuck, direction, demand, friction, zt, dQt, work, _, br_work = now
     z0, a0, dQ0, _, _, _, bv0, _, _ = start
@@ -370,19 +366,12 @@ def march_any(
     if impact_term >= 0:
         imp_xi_minus = in_par[impact_term, P_XI_MINUS if in_kind[impact_term] == COSINE_FLAT else P_START]
     # each wheel's metrics (metrics.Accumulator), over the flat's impacts
-    q_max = Qo.copy()
-    q_min = Qo.copy()
-    dq_max = np.zeros(nw)
-    loss = np.zeros(nw, dtype=np.int64)
-    loss_run = np.zeros(nw, dtype=np.int64)
-    loss_longest = np.zeros(nw, dtype=np.int64)
-    loss_count = np.zeros(nw, dtype=np.int64)
-    acc_max = np.zeros(nw)
+    tally = np.zeros((nw, N_TALLY))  # loop_parts.tally_step's running metrics, a row per wheel
+    for w in range(nw):
+        put_tally(tally[w], tally_start(Qo[w]))
     slipped = np.zeros(nw, dtype=np.bool_)
     transitions = np.zeros(nw, dtype=np.int64)
     impact = -1
-    cur_q = np.zeros(nw)
-    cur_a = np.zeros(nw)
     event_acc = np.zeros(nobs)
     extra[:] = 0.0
     metrics[:, M_FIRST_Q : M_LAST_A + 1] = math.nan  # set by _close_impact
@@ -487,13 +476,13 @@ def march_any(
             if not math.isinf(series_k[e]):
                 continue  # the link law's force is continuous in the state: no event in the step
             if broke[e]:
-                _breakaway(e, dt, veh, observed, now, start, scratch, work_arrays, event_acc)
+                breakaway(e, dt, veh, observed, now, start, scratch, work_arrays, event_acc)
             elif (not stuck0[e]) and (not stuck[e]):
                 v_end = 0.0
                 for d in range(ndof):
                     v_end += shape[e, d] * v[d]
                 if v_end * direction[e] <= 0.0:
-                    _restick(e, v_end, dt, veh, observed, now, start, scratch, work_arrays, event_acc)
+                    restick(e, v_end, dt, veh, observed, now, start, scratch, work_arrays, event_acc)
         for e in range(nel):
             u[e] = 0.0
             for d in range(ndof):
@@ -516,33 +505,15 @@ def march_any(
         if impact_term < 0:
             jj = -1
         new_impact = jj != impact
-        if new_impact:
-            for w in range(nw):
-                close_impact(metrics[w], impact, complete, cur_q[w], cur_a[w])
-            impact = jj
         for w in range(nw):
             Q = Qo[w] + dQ[w]
             acc = 0.0
             for d in range(ndof):
                 acc += observed[w, d] * a[d]
             acc = max(abs(acc), event_acc[w])
-            if new_impact:
-                cur_q[w] = Q
-                cur_a[w] = acc
-            cur_q[w] = max(cur_q[w], Q)
-            cur_a[w] = max(cur_a[w], acc)
-            q_max[w] = max(q_max[w], Q)
-            q_min[w] = min(q_min[w], Q)
-            dq_max[w] = max(dq_max[w], Q - Qo[w])
-            if Q == 0.0:
-                loss[w] += 1
-                loss_run[w] += 1
-                if loss_run[w] == 1:
-                    loss_count[w] += 1
-                loss_longest[w] = max(loss_longest[w], loss_run[w])
-            else:
-                loss_run[w] = 0
-            acc_max[w] = max(acc_max[w], acc)
+            put_tally(tally[w], tally_step(tally_of(tally[w]), metrics[w], new_impact, impact, complete, Q, Q - Qo[w],
+                                           acc))  # fmt: skip
+        impact = jj
         for k in range(nw, nobs):
             acc = 0.0
             for d in range(ndof):
@@ -569,17 +540,7 @@ def march_any(
                 sfr[i, e] = friction[e]
                 sst[i, e] = stuck[e]
     for w in range(nw):
-        m = metrics[w]
-        close_impact(m, impact, complete, cur_q[w], cur_a[w])
-        m[M_QMAX] = q_max[w]
-        m[M_QMIN] = q_min[w]
-        m[M_DQMAX] = dq_max[w]
-        m[M_LOSS] = loss[w]
-        m[M_ACC] = acc_max[w]
-        m[M_SLIPPED] = 1.0 if slipped[w] else 0.0
-        m[M_TRANSITIONS] = transitions[w]
-        m[M_LOSS_LONGEST] = loss_longest[w]
-        m[M_LOSS_COUNT] = loss_count[w]
+        tally_end(tally_of(tally[w]), metrics[w], impact, complete, slipped[w], transitions[w])
     metrics[0, M_BAD_STEP] = -1.0
 
 

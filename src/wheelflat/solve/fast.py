@@ -55,10 +55,12 @@ from .quarter_loop import is_quarter, march_quarter, quarter_arguments
 THREAD_STEPS = 2_000_000
 
 
-def _loop(system: System, memory: TrackMemory, any_layout: bool = False) -> tuple[Any, tuple[Any, ...]]:
+def _loop(
+    system: System, memory: TrackMemory, any_layout: bool = False, generated: bool = False
+) -> tuple[Any, tuple[Any, ...]]:
     """The compiled loop for this system's layout and its arguments (after n, dt)."""
     memory.check_wheels(system.vehicle.n_wheels)
-    if is_quarter(system) and not any_layout:
+    if is_quarter(system) and not (any_layout or generated):
         return march_quarter, quarter_arguments(system, memory)
     layout = None if any_layout else layout_of(system)
     if layout is not None:
@@ -100,13 +102,15 @@ def _run_march(loop: Any, n: int, *args: Any) -> None:
 
 def march_fast(
     system: System, memory: TrackMemory, keep_series: bool = True, any_layout: bool = False,
-    forces_only: bool = False,
+    forces_only: bool = False, generated: bool = False,
 ) -> dict[str, Any]:  # fmt: skip
     """March ``system`` with ``memory``'s near weights and exponential tail; see the module docstring.
 
     The quarter wagon runs on :mod:`wheelflat.solve.quarter_loop`, every other layout on the loop generated for it
     (:mod:`wheelflat.solve.layout_loop`) or, where that takes no such layout, on :mod:`wheelflat.solve.array_loop`;
-    ``any_layout=True`` runs the array loop whatever the layout (the tests hold the loops to the reference).
+    ``any_layout=True`` runs the array loop whatever the layout, ``generated=True`` the generated loop for the
+    quarter wagon too (the tests hold every loop to the reference; ``benchmarks/bench_quarter_loop.py`` times
+    the quarter wagon's own loop against the generated one, which is 15-43 % slower, why it is kept).
     ``forces_only`` (with ``keep_series``): of the series, only the contact forces and the accelerations
     (:data:`wheelflat.solve.array_loop.FORCE_SERIES`, what a signal study's instruments read), the same values.
     """
@@ -116,7 +120,7 @@ def march_fast(
     veh = system.vehicle
     metrics = np.zeros((veh.n_wheels, N_METRICS))
     extra = np.zeros(len(veh.observed) - veh.n_wheels)
-    loop, args = _loop(system, memory, any_layout)
+    loop, args = _loop(system, memory, any_layout, generated)
     out_arrays = (metrics[0],) if loop is march_quarter else (metrics, extra)
     _run_march(loop, n, dt, *args, system.passages.complete, series, keep, *out_arrays)
     if metrics[0, M_BAD_STEP] >= 0:

@@ -24,20 +24,13 @@ from ..track.memory import TrackMemory
 from .loop_parts import (
     CHECK_EVERY,
     KEEP_FORCES,
-    M_ACC,
     M_BAD_STEP,
-    M_DQMAX,
     M_FIRST_Q,
     M_LAST_A,
-    M_LOSS,
-    M_LOSS_COUNT,
-    M_LOSS_LONGEST,
-    M_QMAX,
-    M_QMIN,
-    M_SLIPPED,
-    M_TRANSITIONS,
     along_path,
-    close_impact,
+    tally_end,
+    tally_start,
+    tally_step,
 )
 
 
@@ -122,20 +115,11 @@ def march_quarter(
     zc = zw = vc = vw = ac = aw = fr = dQ = 0.0
     stuck = True
     direction = 0.0
-    q_max = Qo
-    q_min = Qo
-    dq_max = 0.0
-    loss = 0
-    loss_run = 0
-    loss_longest = 0
-    loss_count = 0
-    acc_max = 0.0
+    tally = tally_start(Qo)  # the metrics (loop_parts.tally_step)
     slipped = False
     transitions = 0
     impact = -1
-    cur_q = 0.0
-    cur_a = 0.0
-    metrics[M_FIRST_Q : M_LAST_A + 1] = math.nan  # set by _close_impact
+    metrics[M_FIRST_Q : M_LAST_A + 1] = math.nan  # set by close_impact
     if keep:
         sq[0, 0] = Qo
         sst[0, 0] = True
@@ -260,25 +244,8 @@ def march_quarter(
         # metrics (metrics.Accumulator.add)
         acc = max(abs(ac), event_acc)
         jj = int(whole) if frac >= xi_minus else int(whole) - 1  # floor(xi - xi_minus): the impact of this step
-        if jj != impact:
-            close_impact(metrics, impact, complete, cur_q, cur_a)
-            impact = jj
-            cur_q = Q
-            cur_a = acc
-        cur_q = max(cur_q, Q)
-        cur_a = max(cur_a, acc)
-        q_max = max(q_max, Q)
-        q_min = min(q_min, Q)
-        dq_max = max(dq_max, dQ)
-        if Q == 0.0:
-            loss += 1
-            loss_run += 1
-            if loss_run == 1:
-                loss_count += 1
-            loss_longest = max(loss_longest, loss_run)
-        else:
-            loss_run = 0
-        acc_max = max(acc_max, acc)
+        tally = tally_step(tally, metrics, jj != impact, impact, complete, Q, dQ, acc)
+        impact = jj
         if not stuck:
             slipped = True
         if broke:
@@ -296,14 +263,5 @@ def march_quarter(
             sr[i, 0] = r
             sfr[i, 0] = fr
             sst[i, 0] = stuck
-    close_impact(metrics, impact, complete, cur_q, cur_a)
-    metrics[M_QMAX] = q_max
-    metrics[M_QMIN] = q_min
-    metrics[M_DQMAX] = dq_max
-    metrics[M_LOSS] = loss
-    metrics[M_ACC] = acc_max
-    metrics[M_SLIPPED] = 1.0 if slipped else 0.0
-    metrics[M_TRANSITIONS] = transitions
+    tally_end(tally, metrics, impact, complete, slipped, transitions)
     metrics[M_BAD_STEP] = -1.0
-    metrics[M_LOSS_LONGEST] = loss_longest
-    metrics[M_LOSS_COUNT] = loss_count

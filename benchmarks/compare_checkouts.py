@@ -58,7 +58,8 @@ def fresh(src: Path, env: dict[str, str]) -> float:
 
 
 #: a 1,000-case study: 10 speeds x 10 depths x 5 lengths x 2 wagons, metrics only, the default workers
-STUDY = ["--speed", "30,40,50,60,70,80,90,100,110,120", "--flat-depth", "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0",
+STUDY = ["--speed", "30,40,50,60,70,80,90,100,110,120",
+         "--flat-depth", "0.04,0.08,0.12,0.16,0.2,0.24,0.28,0.32,0.36,0.4",
          "--flat-length", "40,50,60,70,80", "--wagon", "esx-loaded,esx-empty"]  # fmt: skip
 
 

@@ -89,9 +89,7 @@ def simulate_scenario(
     green: GreenFunction | None = None,
 ) -> Result:
     """Simulate a built :class:`wheelflat.model.scenario.Scenario` with these settings (see :func:`simulate`)."""
-    expect_type("metrics_only", metrics_only, (bool,), "True or False")
-    if solver not in SOLVERS:
-        raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
+    check_solver(solver, metrics_only)  # before the compile's work
     return simulate_system(compile_system(scenario, settings), solver=solver, metrics_only=metrics_only, green=green)
 
 
@@ -101,9 +99,7 @@ def simulate_system(
     """March a compiled system (:func:`wheelflat.model.system.compile_system`) with ``solver`` and wrap it as a
     :class:`Result`: for a caller that compiled it already (the command line, which checks and announces the run
     from it first), so that it is compiled once (see :func:`simulate`)."""
-    expect_type("metrics_only", metrics_only, (bool,), "True or False")
-    if solver not in SOLVERS:
-        raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
+    check_solver(solver, metrics_only)
     if solver == "fast":
         from .solve.fast import solve_system
 
@@ -116,3 +112,10 @@ def simulate_system(
         series = _reference.solve_system(system, green=green)
     metrics = series.pop("metrics")
     return Result.of(system, series, solver=solver, accumulated=metrics)
+
+
+def check_solver(solver: str, metrics_only: bool) -> None:
+    """Refuse a solver we do not have, or a ``metrics_only`` that is not a bool, in one line."""
+    expect_type("metrics_only", metrics_only, (bool,), "True or False")
+    if solver not in SOLVERS:
+        raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")

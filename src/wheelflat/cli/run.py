@@ -10,7 +10,6 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from ..params.parameters import ParameterError
 from .app import UserError, app, work_done
 from .case import case_from_options, flat_from_options
 from .options import (
@@ -178,7 +177,7 @@ def run(
     force: Annotated[bool, typer.Option("--force", help="Replace existing run files in --out.")] = False,
 ) -> None:
     """Simulate one run and print its metrics."""
-    from ..api import SOLVERS, simulate_system
+    from ..api import check_solver, simulate_system
     from ..model.system import compile_system
 
     if (plot or csv) and out is None:
@@ -224,8 +223,7 @@ def run(
     from ..outputs.instruments import check_instruments
 
     check_instruments(case, settings, points, rail_cutoff, wild, wild_cribs, axlebox_cutoff, signal_rate)  # first
-    if solver not in SOLVERS:
-        raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
+    check_solver(solver, metrics_only)  # before the compile's work
     system = compile_system(case, settings)  # once: checked, announced if long, then marched
     _say_if_long(system, solver=solver, metrics_only=metrics_only)
     res = simulate_system(system, solver=solver, metrics_only=metrics_only)

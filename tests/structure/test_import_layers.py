@@ -9,6 +9,8 @@ is placed in :data:`LAYERS` (and in docs/architecture.md).
 from __future__ import annotations
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -230,3 +232,11 @@ def test_every_module_has_its_row_in_the_tests_map():
         if not listed:
             missing.append(m)
     assert missing == []
+
+
+def test_the_command_line_loads_without_numpy_numba_or_scipy():
+    # the command line parses, answers --help and Ctrl-C before the numerical libraries load (0.1-0.3 s each
+    # here): a room's module imported by the parameters (params/geometry.py) loading numpy once put them back
+    code = "import sys, wheelflat.cli, wheelflat; print(sorted({'numpy', 'numba', 'scipy'} & set(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"

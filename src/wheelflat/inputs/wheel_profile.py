@@ -29,10 +29,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import ParameterError
-from ..params.geometry import FloatArray, chord_sagitta
+from ..params.geometry import chord_sagitta
 from ..params.parameters import AnyFlat, Flat, NewFlat, ProfileFlat, RoundedFlat
 from .flat import flat_profile
 from .passages import Passages
+
+FloatArray = NDArray[np.float64]
 
 
 @dataclass(frozen=True, eq=False)

@@ -7,13 +7,15 @@ A leaf: the flat parameter classes (:mod:`wheelflat.params.parameters`) and the 
 from __future__ import annotations
 
 import math
-
-import numpy as np
-from numpy.typing import NDArray
+from typing import TYPE_CHECKING
 
 from ..errors import ParameterError
 
-FloatArray = NDArray[np.float64]
+if TYPE_CHECKING:  # pragma: no cover
+    import numpy as np
+    from numpy.typing import NDArray
+
+    FloatArray = NDArray[np.float64]
 
 
 def chord_sagitta(wheel_radius: float, length: float) -> float:
@@ -40,6 +42,8 @@ MAX_PROFILE_SLOPE = 0.5
 def check_measured(angles: object, depths: object) -> tuple[FloatArray, FloatArray]:
     """Check a measured profile given as arrays (angles [rad] over [0, 2 pi), depths [m] >= 0); return them as
     float arrays. Each fault is one line naming what is wrong and where."""
+    import numpy as np  # here, not when the parameters load: the command line starts without numpy
+
     try:
         a = np.asarray(angles, dtype=float)
         d = np.asarray(depths, dtype=float)
@@ -83,6 +87,8 @@ def check_measured(angles: object, depths: object) -> tuple[FloatArray, FloatArr
 
 def check_slopes(angles: FloatArray, depths: FloatArray, wheel_radius: float) -> None:
     """Refuse a jump: a slope |d depth / ds| above :data:`MAX_PROFILE_SLOPE` between two samples, ds the arc."""
+    import numpy as np
+
     ds = np.diff(np.r_[angles, 2 * math.pi]) * wheel_radius
     slope = np.abs(np.diff(np.r_[depths, depths[0]])) / ds
     if slope.max() > MAX_PROFILE_SLOPE:

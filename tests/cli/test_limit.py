@@ -71,8 +71,8 @@ def test_limit_json_and_plot(tmp_path, capsys):
         (["--threshold", "20", "--quantity", "rail_bending_moment_max"], "static value 20.69 kN m"),  # P / (4 beta)
         (["--threshold", "50", "--quantity", "rail_foot_stress_max"], "static value 54.83 MPa"),  # over W_foot
         (["--threshold", "150", "--quantity", "stress"], "--quantity = 'stress' is not one of contact_force_max"),
-        (["--threshold", "150", "--speed", "120:10"], "--speed = '120:10': give a range MIN:MAX"),
-        (["--threshold", "150", "--speed", "fast"], "--speed = 'fast': give a range MIN:MAX"),
+        (["--threshold", "150", "--speed", "120:10"], "--speed = '120:10': a range start:stop runs up from its start"),
+        (["--threshold", "150", "--speed", "fast"], "--speed = 'fast': give a speed [km/h]"),
         (["--threshold", "150", "--step", "0"], "--step = 0 km/h"),
         (["--threshold", "150", "--resolution", "-1"], "--resolution = -1 km/h"),
     ],

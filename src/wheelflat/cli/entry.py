@@ -72,6 +72,8 @@ def main(argv: list[str] | None = None, *, program: bool = False) -> int:
     debug = "--debug" in args
     if debug:  # taken anywhere on the line, before or after the subcommand
         args = [a for a in args if a != "--debug"]
+    if not args:  # a bare `wheelflat`: the help, as --help prints it, not a usage error
+        args = ["--help"]
     warnings.showwarning = _warning_line
     interrupted = "interrupted; files being written were left as they were"
     try:

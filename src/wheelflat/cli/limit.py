@@ -9,6 +9,7 @@ from typing import Annotated
 
 import typer
 
+from ..params.files import speed_values
 from .app import UserError, app, work_done
 from .case import case_from_options, flat_from_options
 from .options import (
@@ -20,6 +21,7 @@ from .options import (
     SpecOption,
     TrackOption,
     WagonOption,
+    number,
 )
 
 
@@ -37,8 +39,16 @@ def limit(
             "rail_foot_stress_max, rail_head_compression_max or carbody_acceleration_max."
         ),
     ] = "contact_force_max",
-    speed: Annotated[str, typer.Option(help="Speed range MIN:MAX [km/h].")] = "10:120",
-    step: Annotated[float, typer.Option(help="The grid's step over the range [km/h].")] = 5.0,
+    speed: Annotated[
+        str,
+        typer.Option(
+            help="The speeds searched [km/h]: a range MIN:MAX (step --step) or MIN:MAX:STEP, or a list "
+            "40,60,80; a unit may follow ('10:120 km/h', '3:33 m/s')."
+        ),
+    ] = "10:120",
+    step: Annotated[
+        float | None, typer.Option(help="The grid's step over a range MIN:MAX [km/h] [default: 5].")
+    ] = None,
     resolution: Annotated[float, typer.Option(help="Width of the final bracket [km/h].")] = 0.5,
     wagon: WagonOption = None,
     track: TrackOption = None,
@@ -58,24 +68,15 @@ def limit(
     from ..study.limit import LIMIT_QUANTITIES, limit_quantity, speed_limit
 
     key = limit_quantity(quantity)
-    lo, sep, hi = speed.partition(":")
-    try:
-        v_min, v_max = float(lo), float(hi)
-    except ValueError:
-        raise UserError(f"--speed = {speed!r}: give a range MIN:MAX [km/h], e.g. 10:120") from None
-    if not (sep and 0 < v_min < v_max and math.isfinite(v_max)):
-        raise UserError(f"--speed = {speed!r}: give a range MIN:MAX [km/h] with 0 < MIN < MAX")
-    if not (math.isfinite(step) and 0 < step <= v_max - v_min):
-        raise UserError(f"--step = {step:g} km/h: a step above 0 and within the range ({v_max - v_min:g} km/h)")
+    speeds, grid_name = speed_grid(speed, step)
+    v_min, v_max = speeds[0], speeds[-1]
     case, settings = case_from_options(
         spec, set_, wagon=wagon, track=track, contact=contact, speed_kmh=v_min,
-        flats=lambda radius: [flat_from_options(flat_shape, flat_depth, flat_length, None, radius)],
+        flats=lambda radius: [flat_from_options(flat_shape, number(flat_depth, "--flat-depth", "mm"),
+                                                number(flat_length, "--flat-length", "mm"), None, radius)],
         revolutions=revolutions,
     )  # fmt: skip
-    n = int(math.floor((v_max - v_min) / step + 1e-9))
-    grid = [(v_min + i * step) / 3.6 for i in range(n + 1)]
-    if grid[-1] < v_max / 3.6 - 1e-12:
-        grid.append(v_max / 3.6)
+    grid = [v / 3.6 for v in speeds]
     factor = LIMIT_QUANTITIES[key][1]
     found = speed_limit(case, settings, key, threshold * factor, grid, resolution / 3.6)
     files = []
@@ -96,7 +97,38 @@ def limit(
     else:
         print(
             f"speed limit {found.speed_limit_km_h:.2f} km/h: {key} stays below {threshold:g} {unit} at every speed "
-            f"of the {step:g} km/h grid up to it and reaches it within {found.resolution_km_h:.2g} km/h above"
+            f"of {grid_name} up to it and reaches it within {found.resolution_km_h:.2g} km/h above"
         )
     for f in files:
         print(f"  wrote {f}")
+
+
+#: the step of a speed limit's grid over a range MIN:MAX [km/h]: finer than a study's (10 km/h), since the
+#: search refines only the bracket where the threshold is first reached
+LIMIT_STEP_KMH = 5.0
+
+
+def speed_grid(text: str, step: float | None) -> tuple[list[float], str]:
+    """The grid of speeds [km/h] a speed limit is searched on, from ``--speed`` (the speeds' grammar,
+    :func:`wheelflat.params.files.speed_values`: a range ending on its stop, or a list) and ``--step``, and the
+    grid's name for the answer's line."""
+    parts = text.split(":")
+    if len(parts) == 3 and step is not None:
+        raise UserError(f"--speed = {text!r} has its step, and --step = {step:g} km/h is another: give the step once")
+    if len(parts) == 1 and step is not None:
+        raise UserError(f"--step is the step of a range --speed MIN:MAX, not of the list --speed = {text!r}")
+    used = LIMIT_STEP_KMH if step is None else step
+    if len(parts) == 2 and not (math.isfinite(used) and used > 0):
+        raise UserError(f"--step = {used:g} km/h: give a step above 0")
+    speeds = speed_values(text, "--speed", step_kmh=used, with_stop=True)
+    if len(parts) == 1:
+        speeds = sorted(set(speeds))
+    if any(b <= a for a, b in zip(speeds, speeds[1:], strict=False)):
+        raise UserError(f"--speed = {text!r}: a range goes up, MIN:MAX or MIN:MAX:STEP with STEP above 0")
+    if len(speeds) < 2 or not speeds[0] > 0:
+        raise UserError(f"--speed = {text!r}: give at least two speeds above 0 km/h, a range MIN:MAX or a list")
+    if len(parts) == 2 and used > speeds[-1] - speeds[0]:
+        raise UserError(f"--step = {used:g} km/h: a step within the range ({speeds[-1] - speeds[0]:g} km/h)")
+    if len(parts) == 1:
+        return speeds, f"the grid {', '.join(f'{v:g}' for v in speeds)} km/h"
+    return speeds, f"the {speeds[1] - speeds[0]:g} km/h grid"

@@ -9,6 +9,9 @@ from typing import Annotated
 
 import typer
 
+from ..params.files import speed_values
+from ..params.parameters import ParameterError
+from ..params.registry import parse_quantity
 from .app import UserError
 
 SET_HELP = (
@@ -52,9 +55,14 @@ TrackOption = Annotated[
     str | None, typer.Option(help="Track preset (see `wheelflat presets`) [default: ballasted-concrete].")
 ]
 FlatDepthOption = Annotated[
-    float | None, typer.Option(help="Flat depth e [mm] [default: 0.2]; a new flat's follows from its length.")
+    str | None,
+    typer.Option(
+        help="Flat depth e [mm], or with its unit ('200 um') [default: 0.2]; a new flat's follows from its length."
+    ),
 ]
-FlatLengthOption = Annotated[float | None, typer.Option(help="Flat length 2l [mm] (a new flat's chord) [default: 60].")]
+FlatLengthOption = Annotated[
+    str | None, typer.Option(help="Flat length 2l [mm], or with its unit ('6 cm') (a new flat's chord) [default: 60].")
+]
 ContactOption = Annotated[str | None, typer.Option(help="Contact law: linear (Eq. 8) or hertz [default: linear].")]
 SuspensionOption = Annotated[
     str | None,
@@ -63,5 +71,45 @@ SuspensionOption = Annotated[
         "--set wagon.ks [N/m]) [default: the preset's, coulomb]."
     ),
 ]
-DtOption = Annotated[float | None, typer.Option(help="Time step [s] [default: 1e-5].")]
+DtOption = Annotated[str | None, typer.Option(help="Time step [s], or with its unit ('10 us') [default: 1e-5].")]
 SolverOption = Annotated[str, typer.Option(help="fast (compiled, default) or reference (direct convolution).")]
+
+
+def one_speed(text: str) -> float:
+    """The one speed [km/h] of ``run --speed`` (the speeds' grammar, :func:`wheelflat.params.files.speed_values`):
+    a list or a range is a study's."""
+    speeds = speed_values(text, "--speed")
+    if len(speeds) != 1:
+        raise UserError(
+            f"--speed = {text!r} names {len(speeds)} speeds: a run has one; `wheelflat sweep --speed {text}` runs "
+            "each, `wheelflat limit --speed ...` searches them"
+        )
+    return speeds[0]
+
+
+#: how a number option reads with its unit written: its unit on the command line, the SI unit whose SI prefixes
+#: it takes, and the factor from that SI unit to its own
+NUMBER_UNITS = {"mm": ("m", 1e3), "s": ("s", 1.0), "MN/m": ("N/m", 1e-6)}
+
+
+def number(text: str | None, option: str, unit: str) -> float | None:
+    """A number option's value [``unit``, the command line's unit of the option] from ``text``: a plain number is
+    in ``unit``; one with its unit is converted from any SI prefix of its SI unit (``'0.2 mm'``, ``'200 um'``,
+    ``'10 us'``, ``'1.12 GN/m'``). None stays None; what is not a number is refused naming the option."""
+    if text is None:
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        pass
+    si, to_unit = NUMBER_UNITS[unit]
+    value, _, given = text.strip().partition(" ")
+    try:
+        if given.strip() == unit:
+            return float(value)
+        out = parse_quantity(option, text, si) * to_unit
+    except (ParameterError, ValueError):
+        raise UserError(
+            f"{option} = {text!r}: give a number [{unit}] or one with its unit ({unit} or {si} with an SI prefix)"
+        ) from None
+    return float(f"{out:.15g}")

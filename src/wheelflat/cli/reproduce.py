@@ -9,7 +9,7 @@ import typer
 
 from ..params.parameters import SolverSettings
 from .app import UserError, app, work_done
-from .options import DtOption, SolverOption
+from .options import DtOption, SolverOption, number
 
 
 @app.command()
@@ -30,7 +30,8 @@ def reproduce(
     existing = [name for name in OUTPUTS if (out / name).exists()]
     if existing and not force:
         raise UserError(f"--out {out} already holds {', '.join(existing[:3])}...; add --force to replace them")
-    settings = SolverSettings() if dt is None else SolverSettings(dt=dt)
+    step = number(dt, "--dt", "s")
+    settings = SolverSettings() if step is None else SolverSettings(dt=step)
     for p in make(out, settings=settings, workers=workers, solver=solver):
         print(f"wrote {p}")
     work_done(ctx)

@@ -25,6 +25,8 @@ from .options import (
     TrackOption,
     WagonOption,
     WildCribsOption,
+    number,
+    one_speed,
     positions,
 )
 
@@ -53,7 +55,7 @@ def run(
     ctx: typer.Context,
     wagon: WagonOption = None,
     track: TrackOption = None,
-    speed: Annotated[float, typer.Option(help="Running speed [km/h].")] = 120.0,
+    speed: Annotated[str, typer.Option(help="Running speed [km/h], or with its unit: '120 km/h', '33.3 m/s'.")] = "120",
     flat_depth: FlatDepthOption = None,
     flat_length: FlatLengthOption = None,
     flat_shape: Annotated[
@@ -75,8 +77,10 @@ def run(
         typer.Option(help="Measured wheel profile, CSV: 'angle [deg], depth [mm]' (see wheelflat.inputs.profile_csv)."),
     ] = None,
     flat_new_length: Annotated[
-        float | None,
-        typer.Option(help="Rounded flat: the chord of the new flat it wore from [mm]; its depth is kept."),
+        str | None,
+        typer.Option(
+            help="Rounded flat: the chord of the new flat it wore from [mm], or with its unit; its depth is kept."
+        ),
     ] = None,
     rail_defect: Annotated[
         list[str] | None,
@@ -110,8 +114,11 @@ def run(
     ] = None,
     contact: ContactOption = None,
     contact_stiffness: Annotated[
-        float | None,
-        typer.Option(help="Linear contact stiffness kH [MN/m] instead of Eqs. (9)-(10); linear law only."),
+        str | None,
+        typer.Option(
+            help="Linear contact stiffness kH [MN/m], or with its unit ('1.12 GN/m'), instead of Eqs. "
+            "(9)-(10); linear law only."
+        ),
     ] = None,
     set_: SetOption = None,
     spec: SpecOption = None,
@@ -210,15 +217,18 @@ def run(
     elif seed != 0:
         raise UserError("--seed is the seed of --roughness, which is not given")
     angles: list[float | None] = list(flat_angle) if flat_angle else [None]
+    depth_mm, length_mm = number(flat_depth, "--flat-depth", "mm"), number(flat_length, "--flat-length", "mm")
+    new_length_mm = number(flat_new_length, "--flat-new-length", "mm")
 
     def flats(radius: float) -> list[AnyFlat]:
-        return [flat_from_options(flat_shape, flat_depth, flat_length, flat_input, radius, angle, flat_profile,
-                                  flat_new_length) for angle in angles]  # fmt: skip
+        return [flat_from_options(flat_shape, depth_mm, length_mm, flat_input, radius, angle, flat_profile,
+                                  new_length_mm) for angle in angles]  # fmt: skip
 
     case, settings = case_from_options(
-        spec, set_, wagon=wagon, track=track, contact=contact, speed_kmh=speed, flats=flats,
-        revolutions=revolutions, dt=dt, contact_stiffness_mn_m=contact_stiffness, suspension=suspension, rail=rail,
-        flat_wheel=flat_wheel,
+        spec, set_, wagon=wagon, track=track, contact=contact, speed_kmh=one_speed(speed), flats=flats,
+        revolutions=revolutions, dt=number(dt, "--dt", "s"),
+        contact_stiffness_mn_m=number(contact_stiffness, "--contact-stiffness", "MN/m"), suspension=suspension,
+        rail=rail, flat_wheel=flat_wheel,
     )  # fmt: skip
     from ..outputs.instruments import check_instruments
 

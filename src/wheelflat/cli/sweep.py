@@ -9,7 +9,7 @@ from typing import Annotated, Any
 import typer
 
 from .app import PROGRAM_START_METHOD, Interrupted, UserError, app, as_program, work_done
-from .options import DtOption, RevolutionsOption, SuspensionOption, TrackOption, WildCribsOption, positions
+from .options import DtOption, RevolutionsOption, SuspensionOption, TrackOption, WildCribsOption, number, positions
 
 
 @app.command()
@@ -17,7 +17,12 @@ def sweep(
     ctx: typer.Context,
     out: Annotated[Path, typer.Option(help="Study file: .nc (netCDF) or .zarr.")],
     wagon: Annotated[str | None, typer.Option(help="Wagon presets, comma-separated.")] = None,
-    speed: Annotated[str | None, typer.Option(help="Speeds [km/h]: list a,b,c or range start:stop:step.")] = None,
+    speed: Annotated[
+        str | None,
+        typer.Option(
+            help="Speeds [km/h]: a list 40,80, a range 10:120 (step 10) or 10:120:5; a unit may follow ('10:30 m/s')."
+        ),
+    ] = None,
     flat_depth: Annotated[str | None, typer.Option(help="Flat depths [mm], list or range.")] = None,
     flat_length: Annotated[str | None, typer.Option(help="Flat lengths [mm], list or range.")] = None,
     flat_shape: Annotated[
@@ -123,7 +128,7 @@ def sweep(
     if revolutions is not None:
         settings["revolutions"] = revolutions
     if dt is not None:
-        settings["dt"] = dt
+        settings["dt"] = number(dt, "--dt", "s")
     options = {"wagon": wagon, "speed": speed, "flat_depth": flat_depth, "flat_length": flat_length,
                "flat_shape": flat_shape, "flat_input": flat_input, "contact": contact}  # fmt: skip
     study = build_spec(

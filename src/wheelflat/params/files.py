@@ -25,6 +25,7 @@ parameter's SI unit with an SI prefix (``"1120 MN/m"``, ``"60 mm"``, ``"210 GPa"
 
 from __future__ import annotations
 
+import math
 import tomllib
 from dataclasses import dataclass, field, fields
 from pathlib import Path
@@ -167,3 +168,59 @@ def load_parameters(path: Path | None, sets: list[str] | None = None) -> Paramet
             raise ParameterError(f"--set {item!r}: `wheelflat run` takes one value; a list of values is a sweep")
         out.set(name, raw.strip().strip("'\""))
     return out
+
+
+#: the command line's speeds are km/h unless they end with their unit
+SPEED_TEXT_UNITS = {"km/h": 1.0, "m/s": 3.6}
+
+
+#: the step of a range of speeds written start:stop [km/h]
+SPEED_STEP_KMH = 10.0
+
+
+def speed_values(text: str, option: str = "--speed", step_kmh: float = SPEED_STEP_KMH,
+                 most: int = 100_000, with_stop: bool = False) -> list[float]:  # fmt: skip
+    """The speeds [km/h] that a command line's ``text`` names, in one grammar for every command: a speed
+    (``120``), a list (``40,80``), or a range ``start:stop:step`` or ``start:stop`` (step ``step_kmh``),
+    its stop included where the steps land on it; in km/h unless the text ends with its unit (``"120 km/h"``,
+    ``"10,20 m/s"``). Refuses, naming ``option``, what is not a number and a range of more than ``most``
+    values; whether a speed is plausible is the scenario's check. ``with_stop``: a range ends on its stop even
+    where the steps do not land on it (a speed limit's grid)."""
+    body, factor = text.strip(), 1.0
+    for unit, to_kmh in SPEED_TEXT_UNITS.items():
+        if body.replace(" ", "").endswith(unit):
+            body, factor = body.replace(" ", "")[: -len(unit)], to_kmh
+            break
+    if ":" in body:
+        parts = body.split(":")
+        if len(parts) not in (2, 3):
+            raise ParameterError(f"{option} = {text!r}: a range is start:stop or start:stop:step [km/h]")
+        try:
+            start, stop = float(parts[0]), float(parts[1])
+            step = float(parts[2]) if len(parts) == 3 else step_kmh / factor
+        except ValueError:
+            raise ParameterError(f"{option} = {text!r}: start, stop and step must be numbers [km/h]") from None
+        if not all(math.isfinite(x) for x in (start, stop, step)) or step == 0:
+            raise ParameterError(f"{option} = {text!r}: start, stop and a step other than 0 must be finite numbers")
+        if len(parts) == 2 and stop < start:
+            raise ParameterError(
+                f"{option} = {text!r}: a range start:stop runs up from its start ({parts[1]}:{parts[0]}), or give its "
+                f"step ({parts[0]}:{parts[1]}:-{step_kmh / factor:g})"
+            )
+        if (stop - start) * step < 0:
+            raise ParameterError(f"{option} = {text!r}: the step {step:g} goes away from the stop {stop:g}")
+        count = (stop - start) / step + 1e-9
+        if count >= most:
+            raise ParameterError(f"{option} = {text!r} gives {math.floor(count) + 1:.3g} speeds, more than {most:,}")
+        values = [start + i * step for i in range(int(math.floor(count)) + 1)]
+        if with_stop and abs(values[-1] - stop) > 1e-9 * max(abs(stop), 1.0):
+            values.append(stop)
+    else:
+        try:
+            values = [float(item) for item in body.split(",")]
+        except ValueError:
+            raise ParameterError(
+                f"{option} = {text!r}: give a speed [km/h] (120, '120 km/h' or '33.3 m/s'), a list 40,80 or a range "
+                "10:120 (step 10) or 10:120:5"
+            ) from None
+    return [round(v * factor, 12) for v in values]

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ..params import presets
-from ..params.files import Parameters, parse_tables, read_toml
+from ..params.files import Parameters, parse_tables, read_toml, speed_values
 from ..params.parameters import SUSPENSION_LAWS, Contact, ParameterError, SolverSettings
 from ..params.registry import lookup, parse_quantity
 
@@ -55,10 +55,11 @@ MAX_AXIS_VALUES = 100_000
 
 
 def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
-    """Values of one axis from ``a,b,c``, ``start:stop:step`` (inclusive), a list or a scalar.
+    """Values of one axis from ``a,b,c``, ``start:stop:step`` (inclusive), a list or a scalar; the speeds also
+    from ``start:stop`` (step 10 km/h) and with their unit (:func:`wheelflat.params.files.speed_values`).
 
-    A value of another type (a boolean, a table, a date, a list inside the list) is refused, and so is an axis
-    of more than :data:`MAX_AXIS_VALUES` values, before its list is built.
+        A value of another type (a boolean, a table, a date, a list inside the list) is refused, and so is an axis
+        of more than :data:`MAX_AXIS_VALUES` values, before its list is built.
     """
     if isinstance(text, list):
         values: list[Any] = list(text)
@@ -71,6 +72,8 @@ def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
         )
     elif isinstance(text, int | float):
         values = [text]
+    elif name == "speed":  # the speeds' grammar, every command's (params.files.speed_values)
+        values = speed_values(text, f"--{name}", most=MAX_AXIS_VALUES)
     else:
         text = text.strip()
         if ":" in text:

@@ -68,7 +68,7 @@ def test_a_contact_stiffness_axis_does_not_collide_with_its_metric(tmp_path):
         ("[sweep]\nspeed = {a = 1}\n", "give a list [a, b]"),
         ("[sweep]\nspeed = [[80]]\n", "is not a number or a name"),
         ("[sweep]\nspeed = 1979-05-27\n", "give a list [a, b]"),
-        ("[sweep]\nspeed = '10:inf:1'\n", "start, stop and a step other than 0 must be finite numbers"),
+        ("[sweep]\nspeed = '10:inf:1'\n", "start and stop must be finite"),
         ("[sweep]\nspeed = '0:1e9:1'\n", "more than 100,000"),
         ("sweep = 5\n", "sweep must be a table"),
         ("solver = 5\n", "solver must be a table"),

@@ -193,28 +193,17 @@ def speed_values(text: str, option: str = "--speed", step_kmh: float = SPEED_STE
             break
     if ":" in body:
         parts = body.split(":")
-        if len(parts) not in (2, 3):
-            raise ParameterError(f"{option} = {text!r}: a range is start:stop or start:stop:step [km/h]")
-        try:
-            start, stop = float(parts[0]), float(parts[1])
-            step = float(parts[2]) if len(parts) == 3 else step_kmh / factor
-        except ValueError:
-            raise ParameterError(f"{option} = {text!r}: start, stop and step must be numbers [km/h]") from None
-        if not all(math.isfinite(x) for x in (start, stop, step)) or step == 0:
-            raise ParameterError(f"{option} = {text!r}: start, stop and a step other than 0 must be finite numbers")
-        if len(parts) == 2 and stop < start:
-            raise ParameterError(
-                f"{option} = {text!r}: a range start:stop runs up from its start ({parts[1]}:{parts[0]}), or give its "
-                f"step ({parts[0]}:{parts[1]}:-{step_kmh / factor:g})"
-            )
-        if (stop - start) * step < 0:
-            raise ParameterError(f"{option} = {text!r}: the step {step:g} goes away from the stop {stop:g}")
-        count = (stop - start) / step + 1e-9
-        if count >= most:
-            raise ParameterError(f"{option} = {text!r} gives {math.floor(count) + 1:.3g} speeds, more than {most:,}")
-        values = [start + i * step for i in range(int(math.floor(count)) + 1)]
-        if with_stop and abs(values[-1] - stop) > 1e-9 * max(abs(stop), 1.0):
-            values.append(stop)
+        if len(parts) == 2:
+            low, high = _number(parts[0]), _number(parts[1])
+            if low is not None and high is not None and high < low:
+                raise ParameterError(
+                    f"{option} = {text!r}: a range start:stop runs up from its start ({parts[1]}:{parts[0]}), or "
+                    f"give its step ({parts[0]}:{parts[1]}:-{step_kmh / factor:g})"
+                )
+        values = range_values(option, text, parts, most, default_step=step_kmh / factor)
+        end = float(parts[1])
+        if with_stop and abs(values[-1] - end) > 1e-9 * max(abs(end), 1.0):
+            values.append(end)
     else:
         try:
             values = [float(item) for item in body.split(",")]
@@ -224,3 +213,37 @@ def speed_values(text: str, option: str = "--speed", step_kmh: float = SPEED_STE
                 "10:120 (step 10) or 10:120:5"
             ) from None
     return [round(v * factor, 12) for v in values]
+
+
+def _number(text: str) -> float | None:
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def range_values(option: str, text: str, parts: list[str], most: int, default_step: float | None = None) -> list[float]:
+    """The values of a range ``start:stop:step`` (``parts``, split at the colons; ``start:stop`` too where a
+    ``default_step`` is given), its stop included where the steps land on it, rounded to 12 decimals; refused in
+    one line naming ``option`` where it is not such a range or gives ``most`` values or more."""
+    if len(parts) == 2 and default_step is not None:
+        parts = [*parts, repr(default_step)]
+    if len(parts) != 3:
+        more = " or start:stop" if default_step is not None else ""
+        raise ParameterError(f"{option} = {text!r}: a range is start:stop:step{more}")
+    try:
+        start, stop, step = (float(p) for p in parts)
+    except ValueError:
+        raise ParameterError(f"{option} = {text!r}: start, stop and step must be numbers") from None
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise ParameterError(f"{option} = {text!r}: start and stop must be finite numbers")
+    if step == 0 or not math.isfinite(step):
+        raise ParameterError(f"{option} = {text!r}: the step must be a finite non-zero number")
+    if (stop - start) * step < 0:
+        raise ParameterError(f"{option} = {text!r}: the step {step:g} goes away from the stop {stop:g}")
+    count = (stop - start) / step + 1e-9
+    if count >= most:
+        raise ParameterError(
+            f"{option} = {text!r} gives {math.floor(count) + 1:.3g} values, more than {most:,} an axis may have"
+        )
+    return [round(start + i * step, 12) for i in range(int(math.floor(count)) + 1)]

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ..params import presets
-from ..params.files import Parameters, parse_tables, read_toml, speed_values
+from ..params.files import Parameters, parse_tables, range_values, read_toml, speed_values
 from ..params.parameters import SUSPENSION_LAWS, Contact, ParameterError, SolverSettings
 from ..params.registry import lookup, parse_quantity
 
@@ -58,8 +58,8 @@ def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
     """Values of one axis from ``a,b,c``, ``start:stop:step`` (inclusive), a list or a scalar; the speeds also
     from ``start:stop`` (step 10 km/h) and with their unit (:func:`wheelflat.params.files.speed_values`).
 
-        A value of another type (a boolean, a table, a date, a list inside the list) is refused, and so is an axis
-        of more than :data:`MAX_AXIS_VALUES` values, before its list is built.
+    A value of another type (a boolean, a table, a date, a list inside the list) is refused, and so is an axis
+    of more than :data:`MAX_AXIS_VALUES` values, before its list is built.
     """
     if isinstance(text, list):
         values: list[Any] = list(text)
@@ -77,27 +77,7 @@ def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
     else:
         text = text.strip()
         if ":" in text:
-            parts = text.split(":")
-            if len(parts) != 3:
-                raise ParameterError(f"--{name} = {text!r}: a range is start:stop:step")
-            try:
-                start, stop, step = (float(p) for p in parts)
-            except ValueError:
-                raise ParameterError(f"--{name} = {text!r}: start, stop and step must be numbers") from None
-            if not (math.isfinite(start) and math.isfinite(stop)):
-                raise ParameterError(f"--{name} = {text!r}: start and stop must be finite numbers")
-            if step == 0 or not math.isfinite(step):
-                raise ParameterError(f"--{name} = {text!r}: the step must be a finite non-zero number")
-            if (stop - start) * step < 0:
-                raise ParameterError(f"--{name} = {text!r}: the step {step:g} goes away from the stop {stop:g}")
-            count = (stop - start) / step + 1e-9
-            if count >= MAX_AXIS_VALUES:
-                raise ParameterError(
-                    f"--{name} = {text!r} gives {math.floor(count) + 1:.3g} values, more than {MAX_AXIS_VALUES:,} "
-                    "an axis may have"
-                )
-            n = int(math.floor(count)) + 1
-            values = [round(start + i * step, 12) for i in range(n)]
+            values = range_values(f"--{name}", text, text.split(":"), MAX_AXIS_VALUES)
         else:
             values = [v.strip() for v in text.split(",") if v.strip()]
     if not values:

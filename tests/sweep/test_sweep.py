@@ -62,7 +62,8 @@ def test_cases_share_their_preset_objects():
         ({"speed": "10:120:-10"}, [], "goes away"),
         ({"speed": "10:120:0"}, [], "non-zero"),
         ({"speed": ","}, [], "no values"),
-        ({"speed": "10:20"}, [], "start:stop:step"),
+        ({"speed": "10:20:30:40"}, [], "start:stop:step"),
+        ({"flat_depth": "0.1:0.5"}, [], "start:stop:step"),  # start:stop is a speed's only (issue 29: step 10 km/h)
         ({"flat_depth": "0.2,abc"}, [], "not a number"),
         ({"wagon": "esx-loaded,esx-full"}, [], "esx-full"),
         ({}, ["wagon.spring=1e6"], "unknown sweep parameter 'wagon.spring'"),

@@ -205,8 +205,11 @@ def speed_values(text: str, option: str = "--speed", step_kmh: float = SPEED_STE
         if with_stop and abs(values[-1] - end) > 1e-9 * max(abs(end), 1.0):
             values.append(end)
     else:
+        items = [item for item in body.split(",") if item.strip()]
+        if not items:
+            raise ParameterError(f"{option} = {text!r} gives no values")
         try:
-            values = [float(item) for item in body.split(",")]
+            values = [float(item) for item in items]
         except ValueError:
             raise ParameterError(
                 f"{option} = {text!r}: give a speed [km/h] (120, '120 km/h' or '33.3 m/s'), a list 40,80 or a range "

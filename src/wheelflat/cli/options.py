@@ -20,35 +20,14 @@ SET_HELP = (
 )
 
 
-#: the options `run` and `limit` share: their case's parameters and window
+#: the options several commands share (run, limit, sweep, reproduce), each defined once: the case's parameters,
+#: its window and solver, the detector's cribs
 SetOption = Annotated[list[str] | None, typer.Option("--set", metavar="NAME=VALUE", help=SET_HELP)]
-
-
 SpecOption = Annotated[
     Path | None, typer.Option(help="TOML parameter file: [wagon], [track], [contact], [solver] tables.")
 ]
-
-
 RevolutionsOption = Annotated[float | None, typer.Option(help="Simulated window [wheel revolutions] [default: 2].")]
-
-
 WildCribsOption = Annotated[int, typer.Option(help="The detector's instrumented cribs, a sleeper spacing apart.")]
-
-
-def positions(text: str, name: str = "--at") -> list[float]:
-    """``--at 0,0.3,1.2``: track positions [m] (``name``: the option's, for messages)."""
-    values = []
-    for item in text.split(","):
-        try:
-            values.append(float(item))
-        except ValueError:
-            raise UserError(
-                f"{name} = {text!r}: {item.strip()!r} is not a number (track positions [m], comma-separated)"
-            ) from None
-    if not values or not all(math.isfinite(v) for v in values):
-        raise UserError(f"{name} = {text!r}: give finite track positions [m], comma-separated")
-    return values
-
 
 WagonOption = Annotated[str | None, typer.Option(help="Wagon preset (see `wheelflat presets`) [default: esx-loaded].")]
 TrackOption = Annotated[
@@ -73,6 +52,21 @@ SuspensionOption = Annotated[
 ]
 DtOption = Annotated[str | None, typer.Option(help="Time step [s], or with its unit ('10 us') [default: 1e-5].")]
 SolverOption = Annotated[str, typer.Option(help="fast (compiled, default) or reference (direct convolution).")]
+
+
+def positions(text: str, name: str = "--at") -> list[float]:
+    """``--at 0,0.3,1.2``: track positions [m] (``name``: the option's, for messages)."""
+    values = []
+    for item in text.split(","):
+        try:
+            values.append(float(item))
+        except ValueError:
+            raise UserError(
+                f"{name} = {text!r}: {item.strip()!r} is not a number (track positions [m], comma-separated)"
+            ) from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise UserError(f"{name} = {text!r}: give finite track positions [m], comma-separated")
+    return values
 
 
 def one_speed(text: str) -> float:

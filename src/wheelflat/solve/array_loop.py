@@ -374,7 +374,7 @@ def march_any(
     impact = -1
     event_acc = np.zeros(nobs)
     extra[:] = 0.0
-    metrics[:, M_FIRST_Q : M_LAST_A + 1] = math.nan  # set by _close_impact
+    metrics[:, M_FIRST_Q : M_LAST_A + 1] = math.nan  # set by close_impact
     if keep:
         for w in range(nw):
             sq[0, w] = Qo[w]

@@ -239,7 +239,7 @@ def write_signals(
         for v, a in arrays.items():
             data[v][1].cases[place[k]] = a
     encoding = {}
-    for var in (SIGNALS[n][0] for n in spec.names):
+    for var in spec.variables:
         padded = data[var][1]
         chunks = (*_case_chunks(shape, 4 * padded.shape[-2] * n_time), *padded.shape[-2:])  # float32
         encoding[var] = {"chunks": chunks}

@@ -6,7 +6,8 @@ from .inputs.rail import AnyRailDefect
 from .model.scenario import Scenario, expect_type, running_speed
 from .model.system import System, compile_system
 from .outputs.result import Result
-from .params.parameters import AnyFlat, Contact, ParameterError, SolverSettings, Track, Wagon
+from .params.parameters import DEFAULT_CONTACT_LAW, AnyFlat, Contact, ParameterError, SolverSettings, Track, Wagon
+from .params.registry import allow_implausible as allowing_implausible
 from .solve import reference as _reference
 from .track.continuous import GreenFunction
 
@@ -22,7 +23,7 @@ def simulate(
     speed: float | str | None = None,
     speed_kmh: float | None = None,
     flat: AnyFlat | tuple[AnyFlat, ...] | list[AnyFlat] | None = None,
-    contact: str | Contact = "linear",
+    contact: str | Contact = DEFAULT_CONTACT_LAW,
     settings: SolverSettings | None = None,
     dt: float | None = None,
     revolutions: float | None = None,
@@ -30,6 +31,7 @@ def simulate(
     metrics_only: bool = False,
     green: GreenFunction | None = None,
     rail: tuple[AnyRailDefect, ...] | list[AnyRailDefect] = (),
+    allow_implausible: bool = False,
 ) -> Result:
     """Simulate a wagon with a wheel flat running on the track; SI units throughout.
 
@@ -47,7 +49,8 @@ def simulate(
         ``input="raw"`` or ``"trajectory"`` (the wheel centre's path over it, the default of every shape but
         the paper's) and, but the profile, an ``angle`` [rad] at which it meets the rail (default pi); or a
         list of flats on the wheel, the metrics' impacts the first one's
-    contact : ``"linear"``, ``"hertz"`` or a :class:`Contact`
+    contact : ``"hertz"`` (the default: Q = CH delta^(3/2)), ``"linear"`` (the paper's linearised spring, Eq. 8)
+        or a :class:`Contact`
     settings : solver settings; ``dt`` [s] and ``revolutions`` [-] override single fields of it
     solver : ``"fast"`` (compiled, recursive track memory; the default) or ``"reference"`` (the short,
         direct solver that the fast one is tested against)
@@ -55,6 +58,9 @@ def simulate(
     green : for the reference solver, a precomputed Green's function for this (track, speed, dt)
     rail : rail defects at their track positions (:mod:`wheelflat.inputs.rail`; x = 0 where the flat's centre first
         meets the rail), their inputs adding to the flat's
+    allow_implausible : take a value outside its plausible range that is physically possible, with one warning
+        naming it, recorded in the result's provenance (``implausible``); parameter objects made before the call
+        are made within :func:`wheelflat.params.registry.allow_implausible` instead
 
     Returns
     -------
@@ -64,11 +70,19 @@ def simulate(
     --------
     >>> import wheelflat
     >>> res = wheelflat.simulate(speed_kmh=120, revolutions=0.6)
-    >>> round(res.metrics["contact_force_max_N"] / 1e3)
+    >>> round(res.metrics["contact_force_max_N"] / 1e3)  # the Hertz law, the default
+    172
+    >>> paper = wheelflat.simulate(speed_kmh=120, revolutions=0.6, contact="linear")
+    >>> round(paper.metrics["contact_force_max_N"] / 1e3)  # the paper's Eq. 8 (its Fig. 7a: 169 kN)
     167
     """
     if solver not in SOLVERS:
         raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
+    if allow_implausible:
+        with allowing_implausible():
+            return simulate(wagon=wagon, track=track, speed=speed, speed_kmh=speed_kmh, flat=flat, contact=contact,
+                            settings=settings, dt=dt, revolutions=revolutions, solver=solver,
+                            metrics_only=metrics_only, green=green, rail=rail)  # fmt: skip
     scenario = Scenario.build(wagon=wagon, track=track, contact=contact, flat=flat, speed=speed, speed_kmh=speed_kmh,
                               rail=rail)  # fmt: skip
     expect_type("settings", settings, (SolverSettings, type(None)), "a SolverSettings")

@@ -90,20 +90,21 @@ def test_breakaway_peak_is_the_static_limit_at_every_time_step():
     w = presets.wagon("esx-loaded").replace(friction_static=0.4, friction_kinetic=0.3)
     for dt in (4e-5, 2e-5, 1e-5):
         for solver in ("reference", "fast"):
+            # the linear law: the closed form holds for either, and 40 us is coarser than the Hertz law allows
             m = wheelflat.simulate(wagon=w, settings=wheelflat.SolverSettings(dt=dt, revolutions=0.6, memory=0.05),
-                                   solver=solver).metrics  # fmt: skip
+                                   solver=solver, contact="linear").metrics  # fmt: skip
             assert m["stick_to_slip_transitions"] == 1
             assert m["carbody_acceleration_max_m_s2"] == pytest.approx(0.4 * w.gravity, rel=1e-9), (dt, solver)
 
 
 def test_breakaway_peak_converges_with_the_spring_deflected():
     # At the second impact the spring is left deflected by the first slip, so the breakaway acceleration has
-    # no closed form; it converges at second order (measured 1.7, 2.3, 2.6) and is within 1e-6 at 16 us.
+    # no closed form; it converges at second order (linear contact: measured 1.7, 2.3, 2.6) and is within 1e-6 at 16 us.
     w = presets.wagon("esx-loaded").replace(friction_static=0.4, friction_kinetic=0.3)
     dts = [3.2e-5, 1.6e-5, 8e-6, 1e-6]
     a = np.array([
         wheelflat.simulate(wagon=w, settings=wheelflat.SolverSettings(dt=dt, revolutions=1.6, memory=0.05),
-                           solver="reference").metrics["carbody_acceleration_max_last_impact_m_s2"]
+                           solver="reference", contact="linear").metrics["carbody_acceleration_max_last_impact_m_s2"]
         for dt in dts
     ])  # fmt: skip
     err = np.abs(a[:-1] - a[-1])

@@ -13,11 +13,16 @@ SOLVERS = ["reference", "fast"]
 
 
 @pytest.mark.parametrize("solver", SOLVERS)
-def test_no_flat_stays_at_static_equilibrium(solver):
-    res = wheelflat.simulate(flat=Flat(depth=0.0), revolutions=0.3, solver=solver)
+@pytest.mark.parametrize("law", ["linear", "hertz"])
+def test_no_flat_stays_at_static_equilibrium(law, solver):
+    res = wheelflat.simulate(flat=Flat(depth=0.0), revolutions=0.3, solver=solver, contact=law)
     s = res.series
     assert np.max(np.abs(s["Q"] - res.wagon.static_load)) <= 1e-9 * res.wagon.static_load
-    assert np.all(s["stuck"]) and np.max(np.abs(s["zc"])) == 0.0
+    # the linear spring's static force is exact; the Hertz law's CH delta_o^1.5 is Qo to round-off (~1e-16
+    # relative), which moves the carbody by ~1e-19 m in the window: 1e-12 m is that round-off, far below any
+    # displacement the model resolves (the contact's static deflection is ~1e-4 m)
+    drift = 0.0 if law == "linear" else 1e-12
+    assert np.all(s["stuck"]) and np.max(np.abs(s["zc"])) <= drift
 
 
 @pytest.mark.parametrize("solver", SOLVERS)
@@ -74,6 +79,6 @@ def test_results_are_bitwise_reproducible(solver):
 
 def test_contact_stiffness_override_is_used():
     a = wheelflat.simulate(wagon="esx-empty", revolutions=0.6)
-    b = wheelflat.simulate(wagon="esx-empty", contact=Contact(stiffness=770.34e6), revolutions=0.6)
+    b = wheelflat.simulate(wagon="esx-empty", contact=Contact(law="linear", stiffness=770.34e6), revolutions=0.6)
     assert b.contact_stiffness == 770.34e6 and a.contact_stiffness != b.contact_stiffness
     assert a.metrics["contact_force_max_N"] != b.metrics["contact_force_max_N"]

@@ -68,9 +68,10 @@ def test_one_name_per_quantity(tmp_path, capsys):
     header = (tmp_path / "s.csv").read_text().splitlines()[0].split(",")
     assert "speed [km/h]" in header and "flat_depth [mm]" in header and "contact_force_max [N]" in header
     assert "carbody_acceleration_max [m s-2]" in header and "suspension_slipped" in header
-    # "parameters" in run --json and run.json alike
+    # run.json holds what run --json prints (issue 29): the metrics' names, "wheels", "parameters"
     assert main(["run", "--revolutions", "0.6", "--out", str(tmp_path / "r")]) == 0
-    assert set(json.loads((tmp_path / "r" / "run.json").read_text())) == {"metrics", "wheels", "parameters"}
+    written = json.loads((tmp_path / "r" / "run.json").read_text())
+    assert set(written) == set(doc) and set(METRICS) <= set(written)
 
 
 def test_presets_show_units_and_short_names(capsys):
@@ -159,7 +160,7 @@ def test_plot_any_axis_with_threshold_and_title():
     ax = fig.axes[0]
     assert ax.get_xlabel() == "flat depth [mm]" and "kN" in ax.get_ylabel()
     assert any(np.allclose(line.get_ydata(), 150.0) for line in ax.get_lines())  # the threshold line
-    assert "largest contact force against flat depth" in fig._suptitle.get_text()
+    assert "peak contact force against flat_depth" in fig._suptitle.get_text()
     assert len(ax.get_legend().get_texts()) == 6 + 1  # 2 wagons x 3 speeds, and the threshold
     with pytest.raises(wheelflat.ParameterError, match="--x track: not a swept axis"):
         study_figures(ds, x="track")

@@ -40,7 +40,7 @@ def test_contact_stiffness_of_paper_section_3():
     # Empty wagon: Qo = 27.5 kN gives 728.6 MN/m; the printed 770.34 MN/m is Qo = 32.5 kN (docs/paper.md, note 2).
     assert linear_stiffness(27.5e3, Contact()) / 1e6 == pytest.approx(728.6, abs=0.1)
     assert linear_stiffness(32.5e3, Contact()) / 1e6 == pytest.approx(770.34, abs=0.01)
-    assert linear_stiffness(27.5e3, Contact(stiffness=770.34e6)) == 770.34e6
+    assert linear_stiffness(27.5e3, Contact(law="linear", stiffness=770.34e6)) == 770.34e6
 
 
 @pytest.mark.parametrize("law", ["linear", "hertz"])

@@ -45,7 +45,7 @@ def march(flat, speed: float, kH: float) -> dict:
     dt = 2 * math.pi * math.sqrt(MW / kH) / 200  # 200 steps a contact period: Verlet's phase error 1e-4
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the settings' and the memory's cut-off warnings: no track here
-        system = compile_system(Scenario(WAGON, TRACK, Contact(stiffness=kH), flat, speed),
+        system = compile_system(Scenario(WAGON, TRACK, Contact(law="linear", stiffness=kH), flat, speed),
                                 SolverSettings(dt=dt, revolutions=0.55))  # fmt: skip
     return march_fast(system, RIGID)
 

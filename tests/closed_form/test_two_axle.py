@@ -98,7 +98,12 @@ def test_carbody_mass_over_the_axles_makes_two_quarter_wagons():
         (1.0, 3e3, r"wagon.wheelbase = 1 m is not longer than the wheel's diameter 1 m"),
         (5.7, 0.0, r"wagon.carbody_pitch_inertia = 0 kg m\^2 is outside the plausible range"),
         # 18700 kg with a radius of gyration of 7.3 m, beyond the 5.7 m wheelbase
-        (5.7, 1e6, r"wagon.carbody_pitch_inertia = 1e\+06 kg m\^2 is impossible for a carbody part of 18700 kg"),
+        (
+            5.7,
+            1e6,
+            r"wagon.carbody_pitch_inertia = 1e\+06 kg m\^2 is implausible for a two-axle wagon, a carbody "
+            r"part of 18700 kg",
+        ),
         (5.7, None, r"wagon.wheelbase is set but wagon.carbody_pitch_inertia is not"),
         (None, 3e5, r"wagon.carbody_pitch_inertia is set but wagon.wheelbase is not"),
     ],

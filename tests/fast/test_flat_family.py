@@ -41,13 +41,17 @@ def test_a_rounded_flat_worn_from_a_new_one_keeps_its_depth():
 
 def test_pieringer_raw_and_trajectory_differ_for_a_new_flat_and_agree_for_a_long_rounded_one():
     # Pieringer, Kropp & Nielsen (Wear 2014): the input that feeds the contact matters for a sharp-edged new
-    # flat and hardly for a long, shallow rounded one, where the wheel follows the dip. Measured here: 5.1 %
-    # for the 60 mm new flat at 80 km/h, 0.11 % for 0.2 mm x 200 mm rounded
-    new = peak(NewFlat(length=0.06, input="raw")) / peak(NewFlat(length=0.06)) - 1
-    worn = peak(RoundedFlat(depth=0.2e-3, length=0.2, input="raw")) / peak(RoundedFlat(depth=0.2e-3, length=0.2)) - 1
-    assert new > 0.03  # clearly different: the raw chord is a dip the wheel cannot follow at its edges
-    assert 0 <= worn < 0.005  # trajectory <= raw everywhere, and here nearly equal
-    assert worn < new / 10
+    # flat and hardly for a long, shallow rounded one, where the wheel follows the dip. Measured here with the
+    # linear law: +5.2 % for the 60 mm new flat at 80 km/h, 0.07 % for 0.2 mm x 200 mm rounded. With the Hertz
+    # law the new flat's raw peak is 12 % below the path's (336 against 383 kN; at 100 km/h 6.6 % below): the
+    # input still matters, the other way round; the rounded flat's 0.07 % is the same under either law
+    for law, sign in (("linear", 1), ("hertz", -1)):
+        new = peak(NewFlat(length=0.06, input="raw"), contact=law) / peak(NewFlat(length=0.06), contact=law) - 1
+        worn = (peak(RoundedFlat(depth=0.2e-3, length=0.2, input="raw"), contact=law)
+                / peak(RoundedFlat(depth=0.2e-3, length=0.2), contact=law) - 1)  # fmt: skip
+        assert sign * new > 0.03, law  # clearly different: the raw chord is a dip the wheel cannot follow
+        assert 0 <= worn < 0.005, law  # trajectory <= raw everywhere, and here nearly equal
+        assert worn < abs(new) / 10, law
 
 
 @pytest.mark.parametrize("make", [lambda **a: Flat(**a), lambda **a: NewFlat(**a)], ids=["cosine", "new"])

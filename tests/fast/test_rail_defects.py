@@ -19,7 +19,8 @@ def test_a_dip_in_the_rail_is_the_same_dip_in_the_wheel_on_its_first_passage():
     # fed raw, the paper's flat at half a revolution and a rail dip of the same shape at x = 0 (where that
     # flat's centre meets the rail) give the wheel the same r(t) over the first passage: the same force to
     # the dip's sampling error, d/2 (2 pi / L)^2 ds^2 / 8 = 7.4e-10 m (ds = L / 1000), times kH (1.1 GN/m): < 1 N
-    kw = {"speed_kmh": 80.0, "revolutions": 0.8}
+    # (the linear law, whose kH the bound takes; the Hertz law's stiffness at the peak, 1.5 Q / delta, is twice it)
+    kw = {"speed_kmh": 80.0, "revolutions": 0.8, "contact": "linear"}
     wheel = wf.simulate(flat=Flat(depth=0.3e-3, length=0.06), **kw)
     rail = wf.simulate(flat=Flat(depth=0.0), rail=[RailDip(depth=0.3e-3, length=0.06, position=0.0)], **kw)
     ds = 0.06 / (DIP_SAMPLES - 1)

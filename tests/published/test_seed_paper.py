@@ -9,6 +9,7 @@ from wheelflat.params.parameters import Flat
 
 
 def _run(wagon: str, speed_kmh: float, depth_mm: float = 0.2, revolutions: float = 2.0, **kw):
+    kw.setdefault("contact", "linear")  # the paper's linearised law (Eq. 8), not wheelflat's default, Hertz
     return wheelflat.simulate(
         wagon=wagon, speed=speed_kmh / 3.6, flat=Flat(depth=depth_mm * 1e-3), revolutions=revolutions, **kw
     )

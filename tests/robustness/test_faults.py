@@ -131,7 +131,7 @@ def test_api_arguments_of_the_wrong_type(kwargs, needle):
 
 def test_validators_store_plain_numbers(tmp_path):
     s = SolverSettings(dt=np.float32(1e-5), revolutions=np.int64(1), wavenumbers=np.int64(768))
-    c = Contact(stiffness=np.array(1.12e9))
+    c = Contact(law="linear", stiffness=np.array(1.12e9))
     w = presets.wagon("esx-loaded").replace(carbody_mass=np.float64(9000.0))
     for obj in (s, c, w, Flat(depth=np.float32(2e-4))):
         for value in obj.to_dict().values():

@@ -21,7 +21,7 @@ DOCS = Path(__file__).resolve().parents[2] / "docs" / "parameters.md"
 BASES = {
     "wagon": presets.wagon("esx-loaded"),
     "track": presets.track("ballasted-concrete"),
-    "contact": Contact(),
+    "contact": Contact(law="linear"),  # the group's every field, kH the linear law's included
     "flat": Flat(),
     "solver": SolverSettings(),
     "rail": DippedJoint(),

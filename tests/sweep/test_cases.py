@@ -36,7 +36,7 @@ def test_the_key_changes_with_every_number_and_not_with_a_label():
         base.replace(speed=base.speed * (1 + 1e-15)),
         base.replace(wagon=base.wagon.replace(suspension_stiffness=base.wagon.suspension_stiffness * 1.001)),
         base.replace(track=base.track.replace(pad_damping=base.track.pad_damping + 1.0)),
-        base.replace(contact=base.contact.replace(law="hertz")),
+        base.replace(contact=base.contact.replace(law="linear")),
         base.replace(flat=base.flat.replace(length=0.061)),
     ]
     keys = {case_key(c, s) for c in changed} | {case_key(base, s.replace(dt=5e-6))}

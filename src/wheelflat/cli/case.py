@@ -8,7 +8,16 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..params.parameters import FLAT_INPUTS, FLAT_SHAPES, AnyFlat, Flat, NewFlat, RoundedFlat, SolverSettings
+from ..params.parameters import (
+    DEFAULT_CONTACT_LAW,
+    FLAT_INPUTS,
+    FLAT_SHAPES,
+    AnyFlat,
+    Flat,
+    NewFlat,
+    RoundedFlat,
+    SolverSettings,
+)
 from .app import UserError
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -83,13 +92,15 @@ def case_from_options(
 ) -> tuple[Scenario, SolverSettings]:  # fmt: skip
     """The scenario and solver settings of a command's options: the parameter file ``spec`` and the ``--set``
     values ``sets`` over the presets, the presets ``wagon`` and ``track`` named on the command line over the
-    file's, the contact law (the option's, else the file's, else linear), the flats made by ``flats`` for the
-    wagon's wheel radius [m], at ``speed_kmh`` [km/h]; ``run`` and ``limit`` build their cases here."""
+    file's, the contact law (the option's, else the file's; else linear where ``contact_stiffness_mn_m``, the
+    file or ``--set`` sets its kH; else Hertz), the flats made by ``flats`` for the wagon's wheel radius [m], at
+    ``speed_kmh`` [km/h]; ``run`` and ``limit`` build their cases here."""
     from ..model.scenario import Scenario, running_speed
     from ..params.files import load_parameters
 
     params = load_parameters(spec, sets)
-    law = contact or params.law or "linear"
+    kh_set = contact_stiffness_mn_m is not None or "stiffness" in params.changes["contact"]
+    law = contact or params.law or ("linear" if kh_set else DEFAULT_CONTACT_LAW)
     if law not in ("linear", "hertz"):
         raise UserError(f"--contact = {law!r} is not one of linear, hertz")
     if contact_stiffness_mn_m is not None:

@@ -14,7 +14,7 @@ import typer
 from .._util.signals import INTERRUPTED, from_ctrl_c
 from .._util.version import __version__
 from ..params.parameters import EnvironmentFault, NumericalError, ParameterError
-from . import limit, plot, presets, reproduce, run, sweep  # noqa: F401  (each registers its command on the app)
+from . import compile, limit, plot, presets, reproduce, run, sweep  # noqa: F401  (each registers its command on the app)
 from .app import Interrupted, UserError, app
 
 
@@ -34,7 +34,7 @@ def _refuse_odd_numbers(args: list[str]) -> None:
         option, eq, value = arg.partition("=")
         if not eq:
             value = args[i + 1] if i + 1 < len(args) else ""
-        if option in NUMBER_OPTIONS and "_" in value:
+        if option in NUMBER_OPTIONS and "_" in value.rpartition("=")[2]:  # plot's METRIC=VALUE: the value's
             raise UserError(
                 f"{option} = {value!r}: write the number without '_' (did you mean {value.replace('_', '')}?)"
             )

@@ -13,6 +13,7 @@ from ..params.files import speed_values
 from .app import UserError, app, work_done
 from .case import case_from_options, flat_from_options
 from .options import (
+    AllowImplausibleOption,
     ContactOption,
     FlatDepthOption,
     FlatLengthOption,
@@ -21,6 +22,9 @@ from .options import (
     SpecOption,
     TrackOption,
     WagonOption,
+    WildCribsOption,
+    WildCutoffOption,
+    allow_implausible_here,
     number,
 )
 
@@ -36,7 +40,8 @@ def limit(
         str,
         typer.Option(
             help="contact_force_max, dynamic_force_max, rail_bending_moment_max, rail_seat_load_max, "
-            "rail_foot_stress_max, rail_head_compression_max or carbody_acceleration_max."
+            "rail_foot_stress_max, rail_head_compression_max, carbody_acceleration_max or wild_reading (a wayside "
+            "detector's peak reading: --wild, --wild-cribs, --wild-cutoff, --signal-rate)."
         ),
     ] = "contact_force_max",
     speed: Annotated[
@@ -59,17 +64,46 @@ def limit(
     set_: SetOption = None,
     spec: SpecOption = None,
     revolutions: RevolutionsOption = None,
+    wild: Annotated[
+        float | None,
+        typer.Option(
+            help="With --quantity wild_reading: the centre of the detector's first crib [m], a track position "
+            "(x = 0 where the flat's centre first meets the rail) [default: 0]."
+        ),
+    ] = None,
+    wild_cribs: WildCribsOption = 4,
+    wild_cutoff: WildCutoffOption = None,
+    signal_rate: Annotated[
+        float | None,
+        typer.Option(help="With --quantity wild_reading: the detector's sampling rate [Hz] [default: the solver's]."),
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")] = False,
     plot_to: Annotated[
-        Path | None, typer.Option("--plot", help="Write the curve, the threshold and the limit to this PNG file.")
+        Path | None,
+        typer.Option("--plot", help="Write the curve, the threshold and the limit to this file (.png, .pdf, .svg)."),
     ] = None,
+    allow_implausible: AllowImplausibleOption = False,
 ) -> None:
     """The highest speed in a range at which a quantity stays below a threshold at every speed up to it."""
-    from ..study.limit import LIMIT_QUANTITIES, limit_quantity, speed_limit
+    allow_implausible_here(ctx, allow_implausible)
+    from ..study.limit import LIMIT_QUANTITIES, Detector, limit_quantity, speed_limit
 
     key = limit_quantity(quantity)
+    detector = None
+    if key == "wild_reading_N":
+        detector = Detector(0.0 if wild is None else wild, wild_cribs, wild_cutoff, signal_rate)
+    else:
+        options = (("--wild", wild), ("--wild-cutoff", wild_cutoff), ("--signal-rate", signal_rate),
+                   ("--wild-cribs", None if wild_cribs == 4 else wild_cribs))  # fmt: skip
+        given = [n for n, v in options if v is not None]
+        if given:
+            raise UserError(f"{', '.join(given)}: the detector's options go with --quantity wild_reading")
+    if plot_to is not None:
+        from ..outputs.plots import figure_format
+
+        figure_format(plot_to, "--plot")  # before the runs
     speeds, grid_name = speed_grid(speed, step)
-    v_min, v_max = speeds[0], speeds[-1]
+    v_min = speeds[0]
     case, settings = case_from_options(
         spec, set_, wagon=wagon, track=track, contact=contact, speed_kmh=v_min,
         flats=lambda radius: [flat_from_options(flat_shape, number(flat_depth, "--flat-depth", "mm"),
@@ -78,7 +112,7 @@ def limit(
     )  # fmt: skip
     grid = [v / 3.6 for v in speeds]
     factor = LIMIT_QUANTITIES[key][1]
-    found = speed_limit(case, settings, key, threshold * factor, grid, resolution / 3.6)
+    found = speed_limit(case, settings, key, threshold * factor, grid, resolution / 3.6, detector)
     files = []
     if plot_to is not None:
         from ..outputs.plots import save_figure
@@ -89,16 +123,7 @@ def limit(
     if as_json:
         print(json.dumps(found.to_dict() | {"files": files}))
         return
-    unit = found.threshold_unit
-    if found.speed_limit_km_h is None:
-        print(f"{key} reaches {threshold:g} {unit} already at {v_min:g} km/h, the range's lowest speed")
-    elif not found.reached:
-        print(f"{key} stays below {threshold:g} {unit} over the whole range: up to {v_max:g} km/h")
-    else:
-        print(
-            f"speed limit {found.speed_limit_km_h:.2f} km/h: {key} stays below {threshold:g} {unit} at every speed "
-            f"of {grid_name} up to it and reaches it within {found.resolution_km_h:.2g} km/h above"
-        )
+    print(found.answer(grid_name))
     for f in files:
         print(f"  wrote {f}")
 

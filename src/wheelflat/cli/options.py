@@ -28,6 +28,13 @@ SpecOption = Annotated[
 ]
 RevolutionsOption = Annotated[float | None, typer.Option(help="Simulated window [wheel revolutions] [default: 2].")]
 WildCribsOption = Annotated[int, typer.Option(help="The detector's instrumented cribs, a sleeper spacing apart.")]
+WildCutoffOption = Annotated[
+    float | None,
+    typer.Option(
+        help="The detector's low-pass filter on each crib's reading [Hz] (4th-order Butterworth, causal; detectors "
+        "use 0.5-1 kHz) [default: none]."
+    ),
+]
 
 WagonOption = Annotated[str | None, typer.Option(help="Wagon preset (see `wheelflat presets`) [default: esx-loaded].")]
 TrackOption = Annotated[
@@ -42,7 +49,12 @@ FlatDepthOption = Annotated[
 FlatLengthOption = Annotated[
     str | None, typer.Option(help="Flat length 2l [mm], or with its unit ('6 cm') (a new flat's chord) [default: 60].")
 ]
-ContactOption = Annotated[str | None, typer.Option(help="Contact law: linear (Eq. 8) or hertz [default: linear].")]
+ContactOption = Annotated[
+    str | None,
+    typer.Option(
+        help="Contact law: hertz (Q = CH delta^1.5) or linear (the paper's linearised spring, Eq. 8) [default: hertz]."
+    ),
+]
 SuspensionOption = Annotated[
     str | None,
     typer.Option(
@@ -107,3 +119,22 @@ def number(text: str | None, option: str, unit: str) -> float | None:
             f"{option} = {text!r}: give a number [{unit}] or one with its unit ({unit} or {si} with an SI prefix)"
         ) from None
     return float(f"{out:.15g}")
+
+
+AllowImplausibleOption = Annotated[
+    bool,
+    typer.Option(
+        "--allow-implausible",
+        help="Run values outside their plausible ranges that are physically possible (a research case), each "
+        "with one warning line and recorded in the results' parameters (implausible).",
+    ),
+]
+
+
+def allow_implausible_here(ctx: typer.Context, allow: bool) -> None:
+    """With ``--allow-implausible``: the rest of the command within
+    :func:`wheelflat.params.registry.allow_implausible` (until the command's context closes)."""
+    if allow:
+        from ..params.registry import allow_implausible
+
+        ctx.with_resource(allow_implausible())

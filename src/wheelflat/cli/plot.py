@@ -22,9 +22,15 @@ def plot(
         str | None, typer.Option("--x", help="Swept axis on the horizontal axis (default: speed, else the first).")
     ] = None,
     threshold: Annotated[
-        list[float] | None,
-        typer.Option(help="Horizontal line at this value, in the plot's unit [kN for forces] (repeatable)."),
+        list[str] | None,
+        typer.Option(
+            metavar="METRIC=VALUE",
+            help="A threshold line on one metric, in the plot's unit (kN, kN m, MPa, ms, m/s^2) or with its own: "
+            "contact_force_max=350, 'rail_foot_stress_max=120 MPa' (repeatable); a plain number is kN, drawn on "
+            "the forces only.",
+        ),
     ] = None,
+    fmt: Annotated[str, typer.Option("--format", help="The figures' file format: png, pdf or svg.")] = "png",
 ) -> None:
     """Draw a study: each metric against one swept axis, a curve per other value; heat maps for two axes."""
     from ..study.plots import plot_study
@@ -32,7 +38,8 @@ def plot(
 
     ds = open_study(study)
     try:
-        paths = plot_study(ds, out or study.parent, stem=study.stem, metrics=metric, x=x, thresholds=threshold)
+        paths = plot_study(ds, out or study.parent, stem=study.stem, metrics=metric, x=x, thresholds=threshold,
+                           fmt=fmt)  # fmt: skip
     finally:
         ds.close()
     for p in paths:

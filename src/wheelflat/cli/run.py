@@ -13,6 +13,7 @@ import typer
 from .app import UserError, app, work_done
 from .case import case_from_options, flat_from_options
 from .options import (
+    AllowImplausibleOption,
     ContactOption,
     DtOption,
     FlatDepthOption,
@@ -25,6 +26,8 @@ from .options import (
     TrackOption,
     WagonOption,
     WildCribsOption,
+    WildCutoffOption,
+    allow_implausible_here,
     number,
     one_speed,
     positions,
@@ -117,7 +120,7 @@ def run(
         str | None,
         typer.Option(
             help="Linear contact stiffness kH [MN/m], or with its unit ('1.12 GN/m'), instead of Eqs. "
-            "(9)-(10); linear law only."
+            "(9)-(10); the linear law's (it implies --contact linear)."
         ),
     ] = None,
     set_: SetOption = None,
@@ -174,6 +177,7 @@ def run(
         ),
     ] = None,
     wild_cribs: WildCribsOption = 4,
+    wild_cutoff: WildCutoffOption = None,
     signal_rate: Annotated[
         float | None,
         typer.Option(
@@ -182,8 +186,10 @@ def run(
         ),
     ] = None,
     force: Annotated[bool, typer.Option("--force", help="Replace existing run files in --out.")] = False,
+    allow_implausible: AllowImplausibleOption = False,
 ) -> None:
     """Simulate one run and print its metrics."""
+    allow_implausible_here(ctx, allow_implausible)
     from ..api import check_solver, simulate_system
     from ..model.system import compile_system
 
@@ -232,7 +238,8 @@ def run(
     )  # fmt: skip
     from ..outputs.instruments import check_instruments
 
-    check_instruments(case, settings, points, rail_cutoff, wild, wild_cribs, axlebox_cutoff, signal_rate)  # first
+    check_instruments(case, settings, points, rail_cutoff, wild, wild_cribs, axlebox_cutoff, signal_rate,
+                      wild_cutoff=wild_cutoff)  # first  # fmt: skip
     check_solver(solver, metrics_only)  # before the compile's work
     system = compile_system(case, settings)  # once: checked, announced if long, then marched
     _say_if_long(system, solver=solver, metrics_only=metrics_only)
@@ -242,29 +249,35 @@ def run(
         from ..outputs.instruments import read_instruments
 
         readings = read_instruments(res, points, rail_cutoff, wild, wild_cribs, axlebox_cutoff,
-                                    with_dataset=out is not None, sleepers=sleepers, rate_hz=signal_rate)  # fmt: skip
+                                    with_dataset=out is not None, sleepers=sleepers, rate_hz=signal_rate,
+                                    wild_cutoff=wild_cutoff)  # fmt: skip
+    figures: list[tuple[str, Callable[[], Any]]] = []
+    if plot:
+        figures = [("run.png", res.plot), ("flat.png", res.plot_flat)]
+        if points is not None:
+            from ..outputs.track_plots import plot_points, plot_track_at_impact
+
+            figures += [("points.png", lambda: plot_points(res, points, rail_cutoff)),
+                        ("track.png", lambda: plot_track_at_impact(res))]  # fmt: skip
     files: list[str] = []
     if out is not None:
+        files = [str(out / n) for n in ["run.nc", "run.json"] + ["run.csv"] * csv + [n for n, _ in figures]]
+    doc = {**res.metrics, "wheels": res.wheel_metrics, "files": files, "parameters": res.provenance()}
+    if readings is not None:
+        doc |= readings.to_json()
+        readings.wheel_json(doc["wheels"])
+    if res.rail and not metrics_only:
+        doc["rail_defects"] = res.defect_peaks()
+    if out is not None:
         extra = None if readings is None else readings.dataset
-        files = [str(p) for p in res.save(out, csv=csv, replace=force, extra=extra)]  # checked as they are written
+        res.save(out, csv=csv, replace=force, extra=extra, document=doc)  # run.json: what --json prints
         if plot:
             from ..outputs.plots import save_figure
 
-            figures: list[tuple[str, Callable[[], Any]]] = [("run.png", res.plot), ("flat.png", res.plot_flat)]
-            if points is not None:
-                from ..outputs.track_plots import plot_points, plot_track_at_impact
-
-                figures += [("points.png", lambda: plot_points(res, points, rail_cutoff)),
-                            ("track.png", lambda: plot_track_at_impact(res))]  # fmt: skip
             for name, make in figures:
                 save_figure(make(), out / name)
-                files.append(str(out / name))
     work_done(ctx)
     if as_json:
-        doc = {**res.metrics, "wheels": res.wheel_metrics, "files": files, "parameters": res.provenance()}
-        if readings is not None:
-            doc |= readings.to_json()
-            readings.wheel_json(doc["wheels"])
         print(json.dumps(doc))
     else:
         print(res.summary())

@@ -272,5 +272,4 @@ def describe_flat(flat: AnyFlat, wheel_radius: float) -> str:
         return f"new flat {flat.length * 1e3:g} mm long ({depth * 1e3:.3g} mm deep, a chord){at}, {flat.input} input"
     if isinstance(flat, RoundedFlat):
         return f"rounded flat {flat.depth * 1e3:g} mm deep x {flat.length * 1e3:g} mm long{at}, {flat.input} input"
-    text = f"flat {flat.depth * 1e3:g} mm deep x {flat.length * 1e3:g} mm long{at}"
-    return text if flat.input == "raw" else text + ", trajectory input"
+    return f"cosine flat {flat.depth * 1e3:g} mm deep x {flat.length * 1e3:g} mm long{at}, {flat.input} input"

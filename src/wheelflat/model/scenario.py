@@ -12,7 +12,17 @@ from dataclasses import dataclass, fields, replace
 from typing import Any
 
 from ..inputs.rail import AnyRailDefect, DippedJoint, RailDip, RailProfile, RailRoughness, check_rail
-from ..params.parameters import FLAT_SHAPES, AnyFlat, Contact, Flat, ParameterError, ProfileFlat, Track, Wagon
+from ..params.parameters import (
+    DEFAULT_CONTACT_LAW,
+    FLAT_SHAPES,
+    AnyFlat,
+    Contact,
+    Flat,
+    ParameterError,
+    ProfileFlat,
+    Track,
+    Wagon,
+)
 from .checks import check_case
 
 _FLAT_TYPES = tuple(FLAT_SHAPES.values())
@@ -90,6 +100,62 @@ class Scenario:
         object.__setattr__(self, "flat_wheel", int(self.flat_wheel))
 
     @property
+    def has_flat(self) -> bool:
+        """Whether the wheel has a flat of any depth (a case of no depth is of the rail's inputs only)."""
+        from ..inputs.wheel_profile import flat_depth
+
+        return any(flat_depth(f, self.wagon.wheel_radius) > 0 for f in self.flats)
+
+    def contact_law(self) -> tuple[str, str]:
+        """The contact law's name and its constant in words: ``("Hertz", "CH = 1.186e+11 N/m^1.5")`` or
+        ``("linear", "kH = 1120.44 MN/m")`` (the paper's Eq. 8, kH from Eqs. 9-10 unless set)."""
+        from .contact import linear_stiffness
+
+        c = self.contact
+        if c.law == "linear":
+            return "linear", f"kH = {linear_stiffness(self.wagon.static_load, c) / 1e6:.2f} MN/m"
+        return "Hertz", f"CH = {c.hertz_constant:.4g} N/m^1.5"
+
+    def assumptions(self) -> dict[str, Any]:
+        """What an answer for this case rests on, in words (sizes in mm): the wagon, the track, each flat and
+        the wheel it is on, how the flats feed the contact (``input``: raw or trajectory), the contact law with
+        its constant, the suspension's friction element and the rail's defects. ``limit --json``'s
+        ``assumptions``; :meth:`describe` says it in one line."""
+        from ..inputs.wheel_profile import describe_flat
+
+        w = self.wagon
+        name, constant = self.contact_law()
+        law = f"linear, the paper's Eq. 8 ({constant})" if name == "linear" else f"Hertz, Q = CH delta^1.5 ({constant})"
+        suspension = "coulomb (the paper's rigid friction element)"
+        if w.suspension == "link":
+            suspension = f"link (friction through k_s = {(w.friction_series_stiffness or 0.0) / 1e6:g} MN/m)"
+        return {
+            "wagon": w.name,
+            "track": self.track.name,
+            "flats": [describe_flat(f, w.wheel_radius) for f in self.flats] if self.has_flat else [],
+            "flat_wheel": self.flat_wheel,
+            "input": self.flat.input,
+            "contact": law,
+            "suspension": suspension,
+            "rail": [d.describe() for d in self.rail],
+        }
+
+    def describe(self) -> str:
+        """The case in one line, without its speed: wagon, track, the flats (each with its input) and the wheel
+        they are on, the rail's defects, the contact law and, where it is not the paper's, the suspension."""
+        from ..inputs.wheel_profile import describe_flat
+
+        R = self.wagon.wheel_radius
+        name, constant = self.contact_law()
+        on = f" on wheel {self.flat_wheel}" if self.wagon.wheels > 1 else ""
+        text = f"wagon {self.wagon.name}, track {self.track.name}, "
+        text += " + ".join(describe_flat(f, R) for f in self.flats) + on if self.has_flat else "no flat (depth 0)"
+        text += "".join(f" + {d.describe()}" for d in self.rail) + f", {name} contact ({constant})"
+        if self.wagon.suspension == "link":
+            text += f", link suspension (k_s = {(self.wagon.friction_series_stiffness or 0.0) / 1e6:g} MN/m)"
+        return text
+
+    @property
     def origin(self) -> float:
         """The wheel's rolled distance where the track position is x = 0, its flat's centre meeting the rail
         the first time [m]."""
@@ -123,7 +189,7 @@ class Scenario:
         *,
         wagon: str | Wagon = "esx-loaded",
         track: str | Track = "ballasted-concrete",
-        contact: str | Contact = "linear",
+        contact: str | Contact = DEFAULT_CONTACT_LAW,
         flat: AnyFlat | tuple[AnyFlat, ...] | list[AnyFlat] | None = None,
         speed: float | str | None = None,
         speed_kmh: float | None = None,
@@ -136,7 +202,7 @@ class Scenario:
         ----------
         wagon : preset name (``wheelflat.presets.WAGONS``) or a :class:`Wagon`
         track : preset name (``wheelflat.presets.TRACKS``) or a :class:`Track`
-        contact : ``"linear"``, ``"hertz"`` or a :class:`Contact`
+        contact : ``"hertz"`` (the default), ``"linear"`` (the paper's Eq. 8) or a :class:`Contact`
         flat : the flat, default ``Flat()``: the paper's, depth 0.2 mm, length 60 mm; or any other shape; or a
             sequence of flats on the wheel (the first the metrics' one)
         speed : V [m/s], or a string with its unit (:func:`running_speed`); default 120 km/h

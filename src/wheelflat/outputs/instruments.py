@@ -30,6 +30,7 @@ class Readings:
     rail_cutoff: float | None = None
     axlebox_cutoff: float | None = None
     rate_hz: float | None = None
+    wild_cutoff: float | None = None
     dataset: Any = None
 
     def to_json(self) -> dict[str, Any]:
@@ -46,6 +47,7 @@ class Readings:
             doc["wild"] = {
                 "cribs_m": w.cribs,
                 "calibration": w.calibration,
+                "cutoff_hz": self.wild_cutoff,
                 "wheels": [
                     {"peak_N": p, "mean_N": m, "estimates_N": e, "contact_force_max_N": c}
                     for p, m, e, c in zip(w.peak, w.mean, w.estimate, w.contact, strict=True)
@@ -74,6 +76,7 @@ class Readings:
                 out.append(
                     f"  WILD wheel {k + 1}      peak {peak / 1e3:.2f} kN, mean {mean / 1e3:.2f} kN over "
                     f"{len(self.wild.cribs)} cribs from {self.wild.cribs[0]:g} m"
+                    + ("" if self.wild_cutoff is None else f", filtered at {self.wild_cutoff:g} Hz")
                 )
         for m in self.points:
             acceleration = ""
@@ -105,7 +108,7 @@ class Readings:
 def check_instruments(
     case: Scenario, settings: SolverSettings, at: list[float] | None = None, rail_cutoff: float | None = None,
     wild: float | None = None, wild_cribs: int = 4, axlebox_cutoff: float | None = None,
-    rate_hz: float | None = None, names: dict[str, str] | None = None,
+    rate_hz: float | None = None, names: dict[str, str] | None = None, wild_cutoff: float | None = None,
 ) -> None:  # fmt: skip
     """Refuse (one line, before the run) the instruments that this case could not have: a cut-off not below the
     Nyquist frequency of the signal sampled at ``rate_hz`` [Hz] (default the solver's), points or a detector's
@@ -116,10 +119,12 @@ def check_instruments(
     from .sensors import GAUGE_SPACING, check_cribs, check_filter, sampling
 
     name = {"at": "--at", "rail_cutoff": "--rail-cutoff", "wild": "--wild", "axlebox_cutoff": "--axlebox-cutoff",
-            "rate_hz": "--signal-rate"}  # fmt: skip
+            "rate_hz": "--signal-rate", "wild_cutoff": "--wild-cutoff"}  # fmt: skip
     name |= names or {}
     sampling(settings.dt, rate_hz, name["rate_hz"])
-    for cutoff, key in ((axlebox_cutoff, "axlebox_cutoff"), (rail_cutoff, "rail_cutoff")):
+    if wild_cutoff is not None and wild is None:
+        raise ParameterError(f"{name['wild_cutoff']} is the detector's filter: give {name['wild']} too")
+    for cutoff, key in ((axlebox_cutoff, "axlebox_cutoff"), (rail_cutoff, "rail_cutoff"), (wild_cutoff, "wild_cutoff")):
         if cutoff is not None:
             check_filter(settings.dt, cutoff, 4, rate_hz, name[key], name["rate_hz"])
     if at is not None:
@@ -139,7 +144,7 @@ def check_instruments(
 def read_instruments(
     result: Run, at: list[float] | None = None, rail_cutoff: float | None = None, wild: float | None = None,
     wild_cribs: int = 4, axlebox_cutoff: float | None = None, with_dataset: bool = False, sleepers: bool = False,
-    rate_hz: float | None = None,
+    rate_hz: float | None = None, wild_cutoff: float | None = None,
 ) -> Readings:  # fmt: skip
     """Every instrument asked for, read once from ``result`` (its series); with ``with_dataset`` their
     histories as variables with units: the points' (:func:`wheelflat.outputs.points.readings_dataset`) on ``(x,
@@ -155,7 +160,7 @@ def read_instruments(
 
     every = sampling(result.settings.dt, rate_hz, "--signal-rate")
     rate = float(rate_hz) if rate_hz is not None else 1 / result.settings.dt
-    r = Readings(at=at, rail_cutoff=rail_cutoff, axlebox_cutoff=axlebox_cutoff, rate_hz=rate)
+    r = Readings(at=at, rail_cutoff=rail_cutoff, axlebox_cutoff=axlebox_cutoff, rate_hz=rate, wild_cutoff=wild_cutoff)
     ts = "t" if every == 1 else "t_signal"
     parts = []
     if every > 1 and with_dataset:
@@ -179,12 +184,14 @@ def read_instruments(
                 )
                 parts.append(_variable("rail_acceleration", ("x", ts), a, meaning, "m s-2"))
     if wild is not None:
-        readings = wild_readings(result, wild, wild_cribs, every=every)
+        readings = wild_readings(result, wild, wild_cribs, every=every, cutoff_hz=wild_cutoff)
         r.wild = wild_detector(result, wild, wild_cribs, readings=readings, every=every)
         if with_dataset:
             import xarray as xr
 
             meaning = "wheel-impact-load detector: each crib's calibrated shear difference (a wheel's force there)"
+            if wild_cutoff is not None:
+                meaning += f", through its {wild_cutoff:g} Hz low-pass filter"
             crib = xr.Variable("crib", readings[0], {"long_name": "crib centre", "units": "m"})
             parts.append(_variable("wild_reading", ("crib", ts), readings[2], meaning, "N").assign_coords(crib=crib))
     if axlebox_cutoff is not None:

@@ -28,6 +28,81 @@ def pyplot() -> Any:
     return plt
 
 
+#: the unit a figure shows an SI unit in, and the factor from SI: forces kN, moments kN m, stresses MPa, times ms
+DISPLAY_UNITS = {
+    "N": ("kN", 1e-3), "N m": ("kN m", 1e-3), "Pa": ("MPa", 1e-6), "s": ("ms", 1e3), "m/s^2": ("m/s^2", 1.0),
+    "rad/s^2": ("rad/s^2", 1.0), "N/m": ("MN/m", 1e-6), "km/h": ("km/h", 1.0), "-": ("", 1.0),
+}  # fmt: skip
+#: the CF units of a study's variables, as :data:`DISPLAY_UNITS` takes them
+CF_UNITS = {"N": "N", "N m": "N m", "Pa": "Pa", "s": "s", "m s-2": "m/s^2", "rad s-2": "rad/s^2", "N m-1": "N/m",
+            "km h-1": "km/h", "1": "-", "": "-"}  # fmt: skip
+#: short names of the quantities a figure shows, by metric key (the rest take their key's words)
+SHORT_NAMES = {
+    "contact_force_max_N": "peak contact force", "contact_force_min_N": "least contact force",
+    "dynamic_force_max_N": "peak dynamic force", "static_load_N": "static wheel load",
+    "contact_stiffness_N_m": "contact stiffness kH", "contact_loss_time_s": "time without contact",
+    "contact_loss_longest_s": "longest loss of contact", "contact_loss_count": "losses of contact",
+    "carbody_acceleration_max_m_s2": "peak carbody acceleration",
+    "carbody_pitch_acceleration_max_rad_s2": "peak carbody pitch acceleration",
+    "rail_bending_moment_max_N_m": "peak rail bending moment", "rail_seat_load_max_N": "peak rail-seat load",
+    "rail_foot_stress_max_Pa": "peak rail-foot stress", "rail_head_compression_max_Pa": "peak rail-head compression",
+    "wild_reading_N": "detector reading", "speed_km_h": "speed",
+    "contact_force_max_first_impact_N": "peak contact force, first impact",
+    "contact_force_max_last_impact_N": "peak contact force, last impact",
+    "carbody_acceleration_max_first_impact_m_s2": "peak carbody acceleration, first impact",
+    "carbody_acceleration_max_last_impact_m_s2": "peak carbody acceleration, last impact",
+}  # fmt: skip
+SI_OF_KEY = {"_N_m": "N m", "_m_s2": "m/s^2", "_rad_s2": "rad/s^2", "_km_h": "km/h", "_Pa": "Pa", "_N": "N", "_s": "s"}
+
+
+def display_unit(si: str) -> tuple[str, float]:
+    """The unit a figure shows a quantity of SI unit ``si`` in (``"N"`` or the CF ``"m s-2"``), and the factor
+    from SI."""
+    return DISPLAY_UNITS.get(CF_UNITS.get(si, si), (si, 1.0))
+
+
+def quantity_label(key: str, si: str | None = None) -> str:
+    """A short axis label with its display unit for a metric key (``contact_force_max_N`` -> ``peak contact force
+    [kN]``); ``si``, the unit where the key does not carry it."""
+    if si is None:
+        si = next((u for suffix, u in SI_OF_KEY.items() if key.endswith(suffix)), "-")
+    name = SHORT_NAMES.get(key)
+    if name is None:
+        stem = key
+        for suffix in SI_OF_KEY:
+            if stem.endswith(suffix):
+                stem = stem[: -len(suffix)]
+                break
+        name = stem.replace("_", " ")
+    unit = display_unit(si)[0]
+    return f"{name} [{unit}]" if unit else name
+
+
+def wrapped_title(fig: Any, text: str, width: int = 90) -> Any:
+    """A figure's title wrapped to lines of at most ``width`` characters, so that none runs off the figure."""
+    import textwrap
+
+    return fig.suptitle("\n".join(textwrap.wrap(text, width)), fontsize=9)
+
+
+def figure_format(path: Any, name: str = "the figure's file") -> str:
+    """The format a figure is written in, from its file's suffix: png, pdf or svg; refused (one line) otherwise."""
+    from pathlib import Path
+
+    from ..params.parameters import ParameterError
+
+    fmt = Path(path).suffix.lower().lstrip(".")
+    if fmt not in FIGURE_FORMATS:
+        raise ParameterError(
+            f"{name} = {str(path)!r}: a figure is written as its suffix says, .png, .pdf or .svg; give one of them"
+        )
+    return fmt
+
+
+#: the formats a figure may be written in (by the file's suffix)
+FIGURE_FORMATS = ("png", "pdf", "svg")
+
+
 def _legend_above(ax: Any, ncol: int = 3) -> None:
     """A legend in a row above the axes, where it cannot cover a curve."""
     ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncol=ncol, fontsize=8, frameon=False, borderaxespad=0.0)
@@ -201,14 +276,16 @@ def plot_flat_path(result: Run, axes: Any = None) -> Any:
 
 
 def save_figure(fig: Any, path: Any) -> None:
-    """Save a figure as PNG atomically (temporary name, then rename) and close it."""
+    """Save a figure in the format its suffix names (:func:`figure_format`: png, pdf, svg) atomically (temporary
+    name, then rename) and close it; the saved area holds every text of the figure (``bbox_inches="tight"``)."""
     from pathlib import Path
 
     from .._util.io import write_atomic
 
     plt = pyplot()
     try:
-        write_atomic(Path(path), lambda p: fig.savefig(p, dpi=120, format="png"))
+        fmt = figure_format(path)
+        write_atomic(Path(path), lambda p: fig.savefig(p, dpi=120, format=fmt, bbox_inches="tight"))
     finally:
         plt.close(fig)
 

@@ -14,9 +14,15 @@ import numpy as np
 from .._util import io as _io
 from .._util.version import __version__
 from ..inputs.passages import Passages
-from ..inputs.wheel_profile import describe_flat, flat_passages
+from ..inputs.wheel_profile import flat_passages
 from ..model.metrics import METRICS, WHEEL_METRICS, WINDOW_TOLERANCE
 from ..params.parameters import AnyFlat, Contact, SolverSettings, Track, Wagon
+
+#: the metrics of the flat's impacts: None in a run whose wheel has no flat (its inputs are the rail's)
+IMPACT_METRICS = tuple(k for k, m in METRICS.items() if m.accumulates == "impact")
+#: how far beyond a rail defect's end its passage is read [m]: a dipped joint's P2 force (the wheelset bouncing
+#: on the track's stiffness, 30-90 Hz) follows the P1 within a quarter of its period, 0.15-0.5 m at 60-200 km/h
+DEFECT_REACH = 1.0
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -112,7 +118,36 @@ class Result:
         m = self._accumulated() | self._case_values() | {"speed_km_h": float(self.speed * 3.6)}
         for key, maxima in self._from_series().items():
             m[key] = None if maxima is None else max(maxima)
+        if not self.has_flat:  # no flat, no flat's impacts: the passages counted are of a flat that is not there
+            m |= dict.fromkeys(IMPACT_METRICS) | {"flat_passages": 0, "window_dependent": False}
         return {key: m[key] for key in METRICS}
+
+    @property
+    def has_flat(self) -> bool:
+        """Whether the wheel has a flat of any depth; a run without one is of its rail's inputs only."""
+        return self.scenario.has_flat
+
+    def defect_peaks(self) -> list[dict[str, Any]]:
+        """Each rail defect's passage (roughness, spread over its stretch, has none): its description, and each
+        wheel's largest contact force from the defect's start to :data:`DEFECT_REACH` beyond its end [N], None
+        where the window does not reach it."""
+        from ..inputs.rail import RailRoughness
+        from .points import wheel_tracks
+
+        self._need_series()
+        x = wheel_tracks(self)
+        Q = np.atleast_2d(self.series["Q"])
+        out = []
+        for d in self.rail:
+            if isinstance(d, RailRoughness):
+                continue
+            a, b = d.extent()
+            peaks = []
+            for w in range(Q.shape[0]):
+                inside = (x[w] >= a) & (x[w] <= b + DEFECT_REACH)
+                peaks.append(float(Q[w][inside].max()) if inside.any() else None)
+            out.append({"defect": d.describe(), "contact_force_max_N": peaks})
+        return out
 
     @property
     def wheel_metrics(self) -> list[dict[str, Any]]:
@@ -169,6 +204,7 @@ class Result:
     def provenance(self) -> dict[str, Any]:
         """Parameters and settings that made this result, as plain JSON-able data (SI)."""
         from ..model.scenario import further_inputs
+        from ..params.registry import implausible_values
 
         return {
             "wheelflat_version": __version__,
@@ -180,6 +216,14 @@ class Result:
             "flat": self.flat.to_dict(),
             "settings": self.settings.to_dict(),
             "contact_stiffness_N_m": self.contact_stiffness,
+            "implausible": implausible_values(
+                wagon=self.wagon,
+                track=self.track,
+                contact=self.contact,
+                flat=self.flat,
+                solver=self.settings,
+                case=self,
+            ),  # fmt: skip
         } | further_inputs(self.more_flats, self.rail, self.flat_wheel)
 
     def to_dataset(self, extra: xr.Dataset | None = None) -> xr.Dataset:
@@ -225,10 +269,11 @@ class Result:
 
     def save(
         self, out_dir: str | Path, stem: str = "run", csv: bool = False, replace: bool = True,
-        extra: xr.Dataset | None = None,
+        extra: xr.Dataset | None = None, document: dict[str, Any] | None = None,
     ) -> list[Path]:  # fmt: skip
         """Write ``stem.nc`` (netCDF; with the ``extra`` variables of :meth:`to_dataset`) and ``stem.json``
-        (metrics + parameters), and ``stem.csv`` with ``csv=True``, all or none. A warning comes first when a
+        (metrics + parameters; or ``document``, as ``run --json`` prints it), and ``stem.csv`` with ``csv=True``,
+        all or none. A warning comes first when a
         file would be over :data:`LARGE_FILE` bytes. With ``replace=False`` an existing file is never replaced
         (:func:`wheelflat._util.io.write_atomic_many`).
 
@@ -247,7 +292,7 @@ class Result:
                     stacklevel=2,
                 )
         ds = self.to_dataset(extra)
-        doc = {"metrics": self.metrics, "wheels": self.wheel_metrics, "parameters": self.provenance()}
+        doc = document or {"metrics": self.metrics, "wheels": self.wheel_metrics, "parameters": self.provenance()}
         items = [
             (out / f"{stem}.nc", lambda p: ds.to_netcdf(p)),
             (out / f"{stem}.json", lambda p: p.write_text(json.dumps(doc, indent=2) + "\n")),
@@ -280,11 +325,6 @@ class Result:
     def summary(self) -> str:
         """A few lines for people: the case and its metrics in kN, km/h, mm, ms."""
         m = self.metrics
-        law = (
-            f"linear contact (kH = {self.contact_stiffness / 1e6:.2f} MN/m)"
-            if self.contact.law == "linear"
-            else f"Hertz contact (CH = {self.contact.hertz_constant:.4g} N/m^1.5)"
-        )
         loss = "none"
         if m["contact_loss_count"]:
             loss = (
@@ -292,19 +332,12 @@ class Result:
                 f"(total over the window {m['contact_loss_time_s'] * 1e3:.3f} ms)"
             )
         lines = [
-            f"wagon {self.wagon.name}, track {self.track.name}, {m['speed_km_h']:.0f} km/h, "
-            f"{describe_flat(self.flat, self.wagon.wheel_radius)}"
-            + "".join(f" + {describe_flat(f, self.wagon.wheel_radius)}" for f in self.more_flats)
-            + "".join(f" + {d.describe()}" for d in self.rail)
-            + f", {law}"
-            + (
-                f", link suspension (k_s = {(self.wagon.friction_series_stiffness or 0.0) / 1e6:g} MN/m)"
-                if self.wagon.suspension == "link"
-                else ""
-            )
+            f"{self.scenario.describe()}, {m['speed_km_h']:.0f} km/h"
             + f", dt = {self.settings.dt * 1e6:g} us, {self.settings.revolutions:g} revolutions",
         ]
-        if m["flat_passages"] == 0:
+        if not self.has_flat:
+            lines.append("  NO FLAT: the wheel has none (depth 0); the forces below are the rail's inputs'")
+        elif m["flat_passages"] == 0:
             lines.append(
                 f"  NO IMPACT: the window of {self.settings.revolutions:g} revolutions holds no complete passage of "
                 f"the flat (the first ends at {self.passages().xi_plus:.3f} rev); the values below are not an "
@@ -355,6 +388,10 @@ class Result:
                     f"  WINDOW-DEPENDENT: the last impact differs from the first by more than "
                     f"{WINDOW_TOLERANCE:.0%}; the maxima above depend on the window (run more revolutions)"
                 )
+        if self.rail and self.series:
+            for d in self.defect_peaks():
+                peaks = ", ".join("not reached" if q is None else f"{q / 1e3:.2f} kN" for q in d["contact_force_max_N"])
+                lines.append(f"  over {d['defect']}: peak contact force {peaks}")
         return "\n".join(lines)
 
     def passages(self) -> Passages:

@@ -142,7 +142,7 @@ class WildReading:
 
 def wild(
     result: Run, first_crib: float, cribs: int = 4, gauge_spacing: float = GAUGE_SPACING,
-    readings: tuple[list[float], float, NDArray] | None = None, every: int = 1,
+    readings: tuple[list[float], float, NDArray] | None = None, every: int = 1, cutoff_hz: float | None = None,
 ) -> WildReading:  # fmt: skip
     """A wheel-impact-load detector of ``cribs`` instrumented cribs, one each sleeper spacing from ``first_crib``
     [m] (track positions, :mod:`wheelflat.outputs.points`), read as such detectors read (the differential-shear
@@ -157,7 +157,9 @@ def wild(
     crib has none, and a real detector is calibrated the same way with a known load. Its largest reading in
     that window is the crib's estimate of the wheel's force: with ``every`` > 1 of its readings at every
     ``every``-th step (a detector sampling at that rate), the contact force's still of every step.
-    ``readings``: :func:`wild_readings`' for the same detector (and ``every``), where they are made already.
+    ``readings``: :func:`wild_readings`' for the same detector (and ``every``, ``cutoff_hz``), where they are
+    made already. ``cutoff_hz`` [Hz]: the detector's low-pass filter on each crib's reading before it is
+    sampled (:func:`band_limited`, 4th order), as detectors filter theirs (0.5-1 kHz); none by default.
 
     References: the differential-shear-strain concept and its bridges on the rail's neutral axis at each end
     of a crib, Transportation Research Record (2023), doi:10.1177/03611981231196151; Boise State University,
@@ -166,7 +168,9 @@ def wild(
     """
     from .points import wheel_tracks
 
-    centres, calibration, crib_readings = readings or wild_readings(result, first_crib, cribs, gauge_spacing, every)
+    centres, calibration, crib_readings = readings or wild_readings(
+        result, first_crib, cribs, gauge_spacing, every, cutoff_hz=cutoff_hz
+    )
     half = 0.5 * gauge_spacing
     xw = wheel_tracks(result)
     Q = np.atleast_2d(result.series["Q"])
@@ -195,13 +199,15 @@ def check_cribs(cribs: int, name: str = "cribs") -> None:
 
 def wild_readings(
     result: Run, first_crib: float, cribs: int = 4, gauge_spacing: float = GAUGE_SPACING, every: int = 1,
-    single: bool = False,
+    single: bool = False, cutoff_hz: float | None = None,
 ) -> tuple[list[float], float, NDArray]:  # fmt: skip
     """What the cribs of :func:`wild`'s detector read through the run, at every ``every``-th step (every step by
     default): ``(centres [m], calibration [-], readings [N])``, ``readings[c, k]`` the calibrated difference of
     the shear forces at crib c's two bridges at step ``k * every``, ``calibration (S(x_c - g/2) - S(x_c +
     g/2))``: a wheel's force while it is between them. ``single``: the readings' near sums in float32, for a
-    signal kept in it (:func:`wheelflat.outputs.points.point_differences`)."""
+    signal kept in it (:func:`wheelflat.outputs.points.point_differences`). ``cutoff_hz`` [Hz]: each crib's
+    reading through the detector's low-pass filter (:func:`band_limited`, 4th order, causal) at every step,
+    then sampled."""
     from .points import point_differences
 
     check_cribs(cribs)
@@ -213,8 +219,15 @@ def wild_readings(
         )
     half = 0.5 * gauge_spacing
     centres = [round(first_crib + i * a, 12) for i in range(cribs)]  # without the round-off of the sum
-    difference = point_differences(result, [x - half for x in centres], gauge_spacing, "shear", every, single)
+    dt = result.settings.dt
+    if cutoff_hz is not None:
+        check_filter(dt, cutoff_hz, 4, 1.0 / (dt * every), "wild_cutoff")  # before the readings are made
+    difference = point_differences(result, [x - half for x in centres], gauge_spacing, "shear",
+                                   1 if cutoff_hz is not None else every, single)  # fmt: skip
     calibration = _calibration(result.track, float(gauge_spacing))
+    if cutoff_hz is not None:
+        filtered = band_limited(calibration * difference, dt, cutoff_hz, 4, 1.0 / (dt * every), "wild_cutoff")
+        return centres, calibration, filtered.astype(difference.dtype)
     return centres, calibration, calibration * difference
 
 

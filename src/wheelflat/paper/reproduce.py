@@ -101,7 +101,7 @@ def gather(settings: SolverSettings, workers: int = 1, solver: str = "fast") -> 
         "e06h": _case_args("esx-loaded", 120.0, 0.6, "hertz", settings=s, solver=solver),
         "empty_printed_kH": {
             **_case_args("esx-empty", 120.0, settings=s, solver=solver),
-            "contact": Contact(stiffness=PAPER["kH_empty_MN_m"] * 1e6),
+            "contact": Contact(law="linear", stiffness=PAPER["kH_empty_MN_m"] * 1e6),
         },
         # the paper's flats fed through the wheel-centre path instead of raw (issue 14), beside e02-e06
         **{

@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from . import presets
-from .parameters import Contact, ParameterError, SolverSettings, Track, Wagon
+from .parameters import DEFAULT_CONTACT_LAW, Contact, ParameterError, SolverSettings, Track, Wagon
 from .registry import PARAMETERS, lookup, parse_quantity
 
 #: tables of a parameter file and the keys each takes besides the group's parameters
@@ -109,8 +109,9 @@ class Parameters:
         return base.replace(**ch) if ch else base
 
     def contact(self, law: str | None = None) -> Contact:
-        """The contact law ``law`` (else the file's, else linear) with the changed constants."""
-        chosen = law or self.law or "linear"
+        """The contact law ``law`` (else the file's, else the linear law where its stiffness kH is set, else the
+        default, Hertz) with the changed constants."""
+        chosen = law or self.law or ("linear" if "stiffness" in self.changes["contact"] else DEFAULT_CONTACT_LAW)
         return Contact(law=chosen, **self.changes["contact"])  # type: ignore[arg-type]
 
     def settings(self, **overrides: Any) -> SolverSettings:

@@ -16,9 +16,13 @@ from typing import Any, ClassVar, Literal
 
 from ..errors import EnvironmentFault, NumericalError, ParameterError
 from .geometry import check_measured, chord_sagitta
-from .registry import check_range, of_group
+from .registry import check_range, of_group, take_implausible
 
 ContactLaw = Literal["linear", "hertz"]
+#: the contact law wherever none is named: the nonlinear Hertz law, Q = CH delta^(3/2). The seed paper's
+#: linearised spring (Eq. 8) under-predicts large impacts (the paper's own 470 kN at e = 0.6 mm against 320 kN)
+#: and so over-states a speed limit; it stays an option, ``"linear"``, and what the paper's figures use
+DEFAULT_CONTACT_LAW: ContactLaw = "hertz"
 #: what a flat feeds the contact: its radial deviation at the nominal contact point, or the wheel centre's path
 FlatInput = Literal["raw", "trajectory"]
 FLAT_INPUTS = ("raw", "trajectory")
@@ -195,13 +199,15 @@ def _check_two_axle(w: Wagon) -> None:
         )
     gyration = math.sqrt(w.carbody_pitch_inertia / w.carbody_mass)
     if gyration > w.wheelbase:
-        raise ParameterError(
-            f"wagon.carbody_pitch_inertia = {w.carbody_pitch_inertia:g} kg m^2 is impossible for a carbody part of "
-            f"{w.carbody_mass:g} kg over a wheelbase of {w.wheelbase:g} m: its radius of gyration "
-            f"{gyration:.3g} m would put the mass beyond a wheelbase from the centre; plausible is about "
+        message = (
+            f"wagon.carbody_pitch_inertia = {w.carbody_pitch_inertia:g} kg m^2 is implausible for a two-axle wagon, "
+            f"a carbody part of {w.carbody_mass:g} kg over a wheelbase of {w.wheelbase:g} m: its radius of gyration "
+            f"{gyration:.3g} m puts the mass beyond a wheelbase from the centre; plausible is about "
             f"Mc (L^2 + H^2) / 12 for a box of length L ~ 2 x wheelbase, at most Mc wheelbase^2 = "
             f"{w.carbody_mass * w.wheelbase**2:g} kg m^2"
         )
+        if not take_implausible("wagon.carbody_pitch_inertia", message):
+            raise ParameterError(message + " (--allow-implausible runs it as a research case)")
 
 
 @dataclass(frozen=True)
@@ -313,12 +319,13 @@ class Contact(Params):
 
     Attributes
     ----------
-    law : ``"linear"`` (Eq. 8 with kH = Qo/delta_o) or ``"hertz"`` (Q = CH delta^(3/2))
+    law : ``"hertz"`` (Q = CH delta^(3/2), Eq. 11; the default) or ``"linear"`` (Eq. 8 with kH = Qo/delta_o, the
+        paper's linearisation)
     hertz_constant : CH [N/m^1.5]
     stiffness : kH override for the linear law [N/m]; ``None`` takes Eqs. (9)-(10)
     """
 
-    law: ContactLaw = "linear"
+    law: ContactLaw = DEFAULT_CONTACT_LAW
     hertz_constant: float = 11.86e10
     stiffness: float | None = None
 

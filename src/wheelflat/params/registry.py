@@ -8,11 +8,56 @@ heavy and nothing of wheelflat but its errors.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 import re
+import warnings
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 from ..errors import ParameterError
+
+#: within :func:`allow_implausible`: the names already warned about (each once); None outside it
+_ALLOWING: contextvars.ContextVar[set[str] | None] = contextvars.ContextVar("wheelflat_implausible", default=None)
+
+
+@contextlib.contextmanager
+def allow_implausible() -> Iterator[None]:
+    """Within it, a value outside its plausible range that is physically possible (:func:`possible`) is taken
+    with one warning line naming it (each parameter once), not refused: a research case (the decoupling limit of
+    a very long wheelbase, a carbody heavier than any wagon's). What cannot be (a negative mass, a wheelbase
+    shorter than the wheel) is still refused. ``run --allow-implausible``, ``simulate(allow_implausible=True)``;
+    the result's provenance lists each such value (``implausible``)."""
+    token = _ALLOWING.set(set())
+    try:
+        yield
+    finally:
+        _ALLOWING.reset(token)
+
+
+def allowing_implausible() -> bool:
+    """Whether :func:`allow_implausible` is in force."""
+    return _ALLOWING.get() is not None
+
+
+def possible(value: float, lo: float) -> bool:
+    """Whether a finite value outside its plausible range could still be physically: of the sign its range's
+    lower end has (a range from above 0 holds a quantity that must be above 0, from 0 one that cannot be
+    negative)."""
+    return math.isfinite(value) and (value > 0 if lo > 0 else value >= 0 if lo == 0 else True)
+
+
+def take_implausible(name: str, message: str) -> bool:
+    """Under :func:`allow_implausible`: warn (once per ``name``) that ``message``'s value is taken, and say so;
+    outside it: False, the caller refuses."""
+    warned = _ALLOWING.get()
+    if warned is None:
+        return False
+    if name not in warned:
+        warned.add(name)
+        warnings.warn(f"{message}: taken, as asked (--allow-implausible: a research case)", stacklevel=2)
+    return True
 
 
 def check_range(name: str, value: float, unit: str, lo: float, hi: float, hint: str = "") -> float:
@@ -34,8 +79,12 @@ def check_range(name: str, value: float, unit: str, lo: float, hi: float, hint: 
         raise ParameterError(f"{name} = {value!r} is not a number (expected {unit})") from None
     if not math.isfinite(v) or not lo <= v <= hi:
         msg = f"{name} = {v:g} {unit} is outside the plausible range [{lo:g}, {hi:g}] {unit}"
+        if possible(v, lo) and take_implausible(name, msg):
+            return v
         if hint and math.isfinite(v):
             msg += f"; {hint}"
+        if possible(v, lo):
+            msg += " (--allow-implausible runs it as a research case)"
         raise ParameterError(msg)
     return v
 
@@ -110,11 +159,19 @@ class Parameter:
             raise ParameterError(f"{self.name} = {value!r} is not a number (expected {self.unit})") from None
         shown, s = v * self.display_scale, self.display_scale
         if not (math.isfinite(v) and self.lo <= v <= self.hi):
-            raise ParameterError(
+            msg = (
                 f"{self.name} = {shown:g} {self.display_unit} ({v:g} {self.unit}) is outside the plausible range "
-                f"[{self.lo * s:g}, {self.hi * s:g}] {self.display_unit}" + (f"; {hint}" if hint else "")
+                f"[{self.lo * s:g}, {self.hi * s:g}] {self.display_unit}"
             )
+            if possible(v, self.lo) and take_implausible(self.name, msg):
+                return v
+            extra = " (--allow-implausible runs it as a research case)" if possible(v, self.lo) else ""
+            raise ParameterError(msg + (f"; {hint}" if hint else "") + extra)
         return v
+
+    def plausible(self, value: float) -> bool:
+        """Whether ``value`` lies in the plausible range."""
+        return self.lo <= value <= self.hi
 
 
 # group, field, alias, unit, UDUNITS unit, meaning, lo, hi, typical (prefix hint)
@@ -325,6 +382,19 @@ PARAMETERS: dict[str, Parameter] = {k: p for k, p in QUANTITIES.items() if p.set
 _BY_GROUP: dict[str, dict[str, Parameter]] = {}
 for _p in QUANTITIES.values():
     _BY_GROUP.setdefault(_p.group, {})[_p.field] = _p
+
+
+def implausible_values(**groups: object) -> list[str]:
+    """Each value of the parameter objects ``groups`` (by group: ``wagon=``, ``track=``, ..., ``case=`` for the
+    speed) outside its plausible range, as ``"wagon.wheelbase = 40 m"``: what :func:`allow_implausible` let
+    through, for a result's provenance."""
+    out = []
+    for group, obj in groups.items():
+        for name, p in of_group(group).items():
+            v = getattr(obj, name, None)
+            if isinstance(v, int | float) and not isinstance(v, bool) and not p.plausible(v):
+                out.append(f"{p.name} = {v:g} {p.unit}")
+    return out
 
 
 def of_group(group: str) -> dict[str, Parameter]:

@@ -81,11 +81,34 @@ def warm_up() -> None:
     loop(1, system.dt, *args, 0, series_blocks(system, 1), KEEP_NONE, np.zeros(N_METRICS), np.zeros(1, dtype=np.bool_))
 
 
+#: what the first compile of a loop is said to take: the quarter loop 4-5 s, the two-axle wagon's up to 47 s
+COMPILE_MESSAGE = (
+    "compiling the time loop for this wagon's layout (once per machine and wheelflat version: 5 s to a minute; "
+    "later runs load it from the cache; `wheelflat compile` builds every loop ahead)"
+)
+
+
+def _compile(loop: Any, call: tuple[Any, ...]) -> None:
+    """Compile ``loop`` for the types of the arguments ``call`` (or load it from numba's disk cache) before the
+    march starts, said on stderr where that is slow (:func:`wheelflat._util.notice.notice_if_slow`), so that
+    the march's own announcement and its Ctrl-C thread begin with machine code ready."""
+    if not hasattr(loop, "compile"):  # numba's jit disabled: plain Python
+        return
+    import numba
+
+    from .._util.notice import notice_if_slow
+
+    signature = tuple(numba.typeof(a) for a in call)
+    with notice_if_slow(COMPILE_MESSAGE):
+        loop.compile(signature)
+
+
 def _run_march(loop: Any, n: int, *args: Any) -> None:
     """``loop(n, *args)``; a long one in a thread (the loop releases the GIL), so that Ctrl-C, which only
     the main thread receives, raises KeyboardInterrupt within a few ms: the loop is told to stop, and
     waited for, so that nothing is left running."""
     stop = np.zeros(1, dtype=np.bool_)
+    _compile(loop, (n, *args, stop))
     if n <= THREAD_STEPS or threading.current_thread() is not threading.main_thread():
         loop(n, *args, stop)
         return

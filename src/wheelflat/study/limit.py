@@ -24,7 +24,11 @@ from ..model.metrics import METRICS
 from ..model.scenario import Scenario
 from ..params.parameters import ParameterError, SolverSettings
 
-#: the metrics a speed limit can be set on, each with the unit a threshold is given in and its factor to SI
+#: the name a limit's quantity goes by without its unit, and what it is, for the detector's reading (not a metric)
+WILD_READING = ("wild_reading", "the wayside detector's peak reading (a wheel-impact-load detector)")
+
+#: the quantities a speed limit can be set on, each with the unit a threshold is given in and its factor to SI:
+#: the metrics, and the wayside detector's reading (``wild_reading_N``), to which railways apply their rules
 LIMIT_QUANTITIES = {
     "contact_force_max_N": ("kN", 1e3),
     "dynamic_force_max_N": ("kN", 1e3),
@@ -33,15 +37,63 @@ LIMIT_QUANTITIES = {
     "rail_foot_stress_max_Pa": ("MPa", 1e6),
     "rail_head_compression_max_Pa": ("MPa", 1e6),
     "carbody_acceleration_max_m_s2": ("m/s^2", 1.0),
+    "wild_reading_N": ("kN", 1e3),
 }
 
 
+def quantity_name(key: str) -> tuple[str, str]:
+    """A limit quantity's name without its unit and what it is, in words: ``("contact_force_max", "peak
+    contact force ...")``."""
+    if key == "wild_reading_N":
+        return WILD_READING
+    return METRICS[key].name, METRICS[key].meaning
+
+
 def limit_quantity(name: str) -> str:
-    """A metric of :data:`LIMIT_QUANTITIES` from its JSON key or its name without the unit (``contact_force_max``)."""
+    """A quantity of :data:`LIMIT_QUANTITIES` from its key or its name without the unit (``contact_force_max``,
+    ``wild_reading``)."""
     for key in LIMIT_QUANTITIES:
-        if name in (key, METRICS[key].name):
+        if name in (key, quantity_name(key)[0]):
             return key
-    raise ParameterError(f"--quantity = {name!r} is not one of {', '.join(METRICS[k].name for k in LIMIT_QUANTITIES)}")
+    known = ", ".join(quantity_name(k)[0] for k in LIMIT_QUANTITIES)
+    raise ParameterError(f"--quantity = {name!r} is not one of {known}")
+
+
+@dataclass(frozen=True)
+class Detector:
+    """The wayside detector whose reading a limit on ``wild_reading_N`` keeps below the threshold
+    (:func:`wheelflat.outputs.sensors.wild`).
+
+    Attributes
+    ----------
+    first_crib : the centre of its first instrumented crib [m], a track position (x = 0 where the flat's centre
+        first meets the rail, so that 0 puts the first crib where the first impact is)
+    cribs : instrumented cribs, a sleeper spacing apart [-]
+    cutoff_hz : its low-pass filter [Hz]; None: unfiltered
+    rate_hz : its sampling rate [Hz] (the solver's divided by a whole number); None: the solver's
+    """
+
+    first_crib: float = 0.0
+    cribs: int = 4
+    cutoff_hz: float | None = None
+    rate_hz: float | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"first_crib_m": self.first_crib, "cribs": self.cribs, "cutoff_hz": self.cutoff_hz,
+                "signal_rate_hz": self.rate_hz}  # fmt: skip
+
+    def describe(self) -> str:
+        text = f"a wayside detector of {self.cribs} cribs from {self.first_crib:g} m"
+        if self.cutoff_hz is not None:
+            text += f", filtered at {self.cutoff_hz:g} Hz"
+        return text + ("" if self.rate_hz is None else f", sampled at {self.rate_hz:g} Hz")
+
+    def read(self, result: Any) -> float:
+        """The detector's largest reading of any wheel in ``result`` [N]."""
+        from ..outputs.sensors import sampling, wild
+
+        every = sampling(result.settings.dt, self.rate_hz, "--signal-rate")
+        return max(wild(result, self.first_crib, self.cribs, every=every, cutoff_hz=self.cutoff_hz).peak)
 
 
 @dataclass(frozen=True)
@@ -60,6 +112,8 @@ class SpeedLimit:
     reached : whether the threshold is reached within the range
     grid_step_km_h : the grid's step [km/h]
     curve : (speed [km/h], value [SI]) of every run, by speed
+    assumptions : what the answer rests on (:meth:`wheelflat.model.scenario.Scenario.assumptions`, the solver's
+        time step and window, and the detector where the quantity is its reading)
     """
 
     speed_limit_km_h: float | None
@@ -70,9 +124,11 @@ class SpeedLimit:
     reached: bool
     grid_step_km_h: float
     curve: list[tuple[float, float]] = field(default_factory=list)
+    assumptions: dict[str, Any] = field(default_factory=dict)
+    case: str = ""
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``wheelflat limit --json`` object."""
+        """The ``wheelflat limit --json`` object (``assumptions`` beside the answer's keys)."""
         return {
             "speed_limit_km_h": self.speed_limit_km_h,
             "resolution_km_h": self.resolution_km_h,
@@ -82,7 +138,25 @@ class SpeedLimit:
             "reached": self.reached,
             "grid_step_km_h": self.grid_step_km_h,
             "curve": [{"speed_km_h": v, self.quantity: q} for v, q in self.curve],
+            "assumptions": self.assumptions,
         }
+
+    def answer(self, grid_name: str = "") -> str:
+        """The answer in one line, then the case it is for (the assumptions) on the next."""
+        name = quantity_name(self.quantity)[0]
+        unit = self.threshold_unit
+        lo, hi = self.curve[0][0], self.curve[-1][0]
+        grid = grid_name or f"the {self.grid_step_km_h:g} km/h grid"
+        if self.speed_limit_km_h is None:
+            line = f"{name} reaches {self.threshold:g} {unit} already at {lo:g} km/h, the range's lowest speed"
+        elif not self.reached:
+            line = f"{name} stays below {self.threshold:g} {unit} over the whole range: up to {hi:g} km/h"
+        else:
+            line = (
+                f"speed limit {self.speed_limit_km_h:.2f} km/h: {name} stays below {self.threshold:g} {unit} at "
+                f"every speed of {grid} up to it and reaches it within {self.resolution_km_h:.2g} km/h above"
+            )
+        return f"{line}\n  for {self.case}"
 
     def plot(self, ax: Any = None) -> Any:
         """The quantity against the speed, the threshold drawn, the limit marked; returns the figure."""
@@ -93,18 +167,23 @@ class SpeedLimit:
             fig, ax = plt.subplots(figsize=(7, 4.5))
         else:
             fig = ax.figure
+        from ..outputs.plots import quantity_label, wrapped_title
+
         unit, factor = LIMIT_QUANTITIES[self.quantity]
         v = [c[0] for c in self.curve]
         q = [c[1] / factor for c in self.curve]
-        ax.plot(v, q, "o-", ms=3, label=METRICS[self.quantity].meaning)
+        label = quantity_label(self.quantity)
+        ax.plot(v, q, "o-", ms=3, label=label.split(" [")[0])
         ax.axhline(self.threshold, color="C3", ls="--", lw=1.0, label=f"threshold {self.threshold:g} {unit}")
-        if self.speed_limit_km_h is not None:
+        if self.reached and self.speed_limit_km_h is not None:  # no marker where the threshold is not reached
             ax.axvline(self.speed_limit_km_h, color="k", lw=0.8,
-                       label=f"limit {self.speed_limit_km_h:.1f} km/h (+{self.resolution_km_h:.2g})")  # fmt: skip
+                       label=f"limit {self.speed_limit_km_h:.1f} km/h (+{self.resolution_km_h:.2g} km/h)")  # fmt: skip
         ax.set_xlabel("speed [km/h]")
-        ax.set_ylabel(f"{METRICS[self.quantity].name} [{unit}]")
+        ax.set_ylabel(label)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
+        if self.case:
+            wrapped_title(fig, self.case)
         return fig
 
 
@@ -113,7 +192,7 @@ def static_value(case: Scenario, quantity: str) -> float:
     from ..track.response import static_loads_response
 
     wagon = case.wagon
-    if quantity == "contact_force_max_N":
+    if quantity in ("contact_force_max_N", "wild_reading_N"):  # a calibrated detector reads the static load
         return wagon.static_load
     if quantity.startswith("rail_"):
         from ..model.system import wheel_positions
@@ -132,13 +211,22 @@ def static_value(case: Scenario, quantity: str) -> float:
 
 def speed_limit(
     case: Scenario, settings: SolverSettings, quantity: str, threshold: float, speeds: list[float],
-    resolution: float,
+    resolution: float, detector: Detector | None = None,
 ) -> SpeedLimit:  # fmt: skip
-    """The speed limit of ``case`` (module docstring); ``threshold`` in SI, ``speeds`` and ``resolution`` [m/s]."""
+    """The speed limit of ``case`` (module docstring); ``threshold`` in SI, ``speeds`` and ``resolution`` [m/s];
+    ``detector``: the wayside detector whose reading ``wild_reading_N`` is (default :class:`Detector`'s)."""
     from ..api import simulate_scenario
 
     if quantity not in LIMIT_QUANTITIES:
         raise ParameterError(f"quantity {quantity!r} is not one of {', '.join(LIMIT_QUANTITIES)}")
+    if detector is not None and quantity != "wild_reading_N":
+        raise ParameterError(f"a detector reads wild_reading; the quantity is {quantity_name(quantity)[0]}")
+    if quantity == "wild_reading_N":
+        from ..outputs.instruments import check_instruments
+
+        detector = detector or Detector()
+        check_instruments(case, settings, wild=detector.first_crib, wild_cribs=detector.cribs,
+                          rate_hz=detector.rate_hz, wild_cutoff=detector.cutoff_hz)  # fmt: skip
     unit, factor = LIMIT_QUANTITIES[quantity]
     static = static_value(case, quantity)
     if not threshold > static:
@@ -150,14 +238,19 @@ def speed_limit(
         raise ParameterError("the speeds of a limit's grid are at least two, rising")
     if not resolution > 0:
         raise ParameterError(f"--resolution = {resolution * 3.6:g} km/h: a resolution is above 0")
-    metrics_only = METRICS[quantity].accumulates != "series"
+    metrics_only = detector is None and METRICS[quantity].accumulates != "series"
     curve: dict[float, float] = {}
 
     def value(v: float) -> float:
         if v not in curve:
             r = simulate_scenario(case.replace(speed=v), settings, metrics_only=metrics_only)
-            curve[v] = float(r.metrics[quantity])
+            curve[v] = detector.read(r) if detector is not None else float(r.metrics[quantity])
         return curve[v]
+
+    assumptions = case.assumptions() | {"dt_s": settings.dt, "revolutions": settings.revolutions}
+    if detector is not None:
+        assumptions["detector"] = detector.to_dict()
+    described = case.describe() + ("" if detector is None else f", read by {detector.describe()}")
 
     step = (speeds[-1] - speeds[0]) / (len(speeds) - 1)
     above = next((i for i, v in enumerate(speeds) if value(v) >= threshold), None)
@@ -167,7 +260,8 @@ def speed_limit(
             return round(v * 3.6, 9)  # m/s back to the km/h they were given in, without the round-off
 
         return SpeedLimit(None if limit is None else kmh(limit), kmh(width), quantity, threshold / factor, unit,
-                          reached, kmh(step), sorted((kmh(v), q) for v, q in curve.items()))  # fmt: skip
+                          reached, kmh(step), sorted((kmh(v), q) for v, q in curve.items()), assumptions,
+                          described)  # fmt: skip
 
     if above is None:
         return result(speeds[-1], 0.0, False)

@@ -15,7 +15,7 @@ from typing import Any
 
 from ..params import presets
 from ..params.files import Parameters, parse_tables, range_values, read_toml, speed_values
-from ..params.parameters import SUSPENSION_LAWS, Contact, ParameterError, SolverSettings
+from ..params.parameters import DEFAULT_CONTACT_LAW, SUSPENSION_LAWS, Contact, ParameterError, SolverSettings
 from ..params.registry import lookup, parse_quantity
 
 #: basic axes: name -> (long name, unit)
@@ -172,7 +172,7 @@ DEFAULTS: dict[str, list[Any]] = {
     "speed": [120.0],
     "flat_depth": [0.2],
     "flat_length": [60.0],
-    "contact": ["linear"],
+    "contact": [DEFAULT_CONTACT_LAW],
 }
 
 
@@ -254,6 +254,9 @@ def build_spec(
     if suspension is not None:  # the command line wins over the file's [wagon] suspension
         fixed["wagon.suspension"] = suspension
     if "contact.stiffness" in axes or "contact.stiffness" in fixed:
+        law_given = options.get("contact") is not None or "contact" in sweep or base.law is not None
+        if not law_given:  # kH is the linear law's: a study that sets it and names no law is of the linear law
+            axes["contact"] = ["linear"]
         if "hertz" in axes["contact"]:
             raise ParameterError(
                 "contact.stiffness (kH) is the linear law's stiffness and does nothing for the hertz cases of the "

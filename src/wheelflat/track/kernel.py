@@ -41,6 +41,7 @@ from typing import Any, TypeVar
 import numpy as np
 from numpy.typing import NDArray
 
+from .._util.notice import notice_if_slow
 from ..params.parameters import SolverSettings, Track
 from .continuous import modal_propagator, receptance, track_green_function
 from .memory import TrackMemory
@@ -402,7 +403,9 @@ def cached_file(
             return load(path)
         except Exception as e:  # whatever is wrong with the entry, the answer comes from a fresh computation
             warnings.warn(f"{what} cache entry {path} is not valid ({e}); computed again", stacklevel=stacklevel)
-    value = compute()
+    with notice_if_slow(f"computing the track's {what} (once per track, speed and time step; then read from "
+                        f"the disk cache, {cache_dir()}): a few seconds each"):  # fmt: skip
+        value = compute()
     if use_disk:
         try:
             path.parent.mkdir(parents=True, exist_ok=True)

@@ -268,3 +268,147 @@ def test_a_studys_figures_say_what_it_holds_in_report_units(tmp_path, capsys):
     title = dict(study_figures(ds, metrics=["contact_force_max"]))["contact_force_max_vs_speed"]._suptitle.get_text()
     assert "flat depth 0.901 mm (the new flat's chord's)" in title.replace("\n", " ")
     ds.close()
+
+
+def test_the_csv_and_the_spreadsheet_hold_every_series_the_run_made(tmp_path, capsys):
+    import pandas as pd
+    import xarray as xr
+
+    out = tmp_path / "o"
+    args = ["--revolutions", "1.2", "--at", "0.3", "--wild", "-0.6", "--axlebox-cutoff", "2000", "--signal-rate",
+            "50000", "--out", str(out), "--csv", "--xlsx"]  # fmt: skip
+    doc = run_json(capsys, *args)
+    csv = pd.read_csv(out / "run.csv", index_col=0)
+    with xr.open_dataset(out / "run.nc") as ds:
+        # the same numbers as the netCDF file (to the CSV's 9 digits), under readable headers with their units
+        assert np.allclose(csv["contact_force [N]"].to_numpy(), ds["Q"].values, rtol=1e-8)
+        assert np.allclose(
+            csv["rail_bending_moment at x = 0.3 m [N m]"], ds["rail_bending_moment"].sel(x=0.3), rtol=1e-8
+        )  # fmt: skip (the CSV's 9 digits)
+        sampled = csv["axlebox_acceleration [m/s^2]"].dropna()
+        assert len(sampled) == ds.sizes["t_signal"]  # a 50 kHz sensor: every second row of the 100 kHz series
+        assert np.allclose(sampled.to_numpy(), ds["axlebox_acceleration"].values, rtol=1e-8)
+        assert [c for c in csv.columns if c.startswith("wild_reading")] == [
+            f"wild_reading at crib x = {x:g} m [N]" for x in (-0.6, 0.0, 0.6, 1.2)]  # fmt: skip
+    sheets = pd.read_excel(out / "run.xlsx", sheet_name=None)
+    assert set(sheets) == {"series", "metrics", "parameters", "points", "wild"}
+    assert sheets["series"].shape == (len(csv), len(csv.columns) + 1)
+    metrics = dict(zip(sheets["metrics"]["metric"], sheets["metrics"]["value"], strict=True))
+    assert metrics["contact_force_max_N"] == pytest.approx(doc["contact_force_max_N"])
+    params = dict(zip(sheets["parameters"]["parameter"], sheets["parameters"]["value"], strict=True))
+    assert params["contact.law"] == "hertz" and params["wagon.carbody_mass"] == doc["parameters"]["wagon"][
+        "carbody_mass"]  # fmt: skip
+    assert str(out / "run.xlsx") in doc["files"]
+
+
+def test_a_spreadsheet_that_cannot_be_written_is_refused_before_the_run(tmp_path, capsys, monkeypatch):
+    out = tmp_path / "o"
+    assert main(["run", "--speed", "40", "--revolutions", "120", "--out", str(out), "--xlsx"]) == 2
+    assert "more than a spreadsheet's 1,048,575 rows" in capsys.readouterr().err
+    monkeypatch.setitem(__import__("sys").modules, "openpyxl", None)  # as if not installed
+    assert main(["run", "--out", str(out), "--xlsx"]) == 2
+    assert "pip install 'wheelflat[xlsx]'" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_a_study_of_flat_cases_holds_each_flat_as_a_single_run_makes_it(tmp_path, capsys):
+    import xarray as xr
+
+    path = tmp_path / "flats.nc"
+    cases = ["cosine:depth=0.2,length=60", "new:length=60", "rounded:new_length=60,length=100"]
+    args = ["sweep", "--out", str(path), "--speed", "40,80", "--workers", "1"]
+    assert main([*args, *(a for c in cases for a in ("--flats", c))]) == 0
+    capsys.readouterr()
+    with xr.open_dataset(path) as ds:
+        assert ds["flat"].values.tolist() == ["cosine:depth=0.2,length=60", "new:length=60",
+                                              "rounded:length=100,new_length=60"]  # fmt: skip
+        assert ds["flat_case_shape"].values.tolist() == ["cosine", "new", "rounded"]
+        # the worn flat keeps the new one's depth, its chord's sagitta on the 0.5 m wheel: R - sqrt(R^2 - l^2)
+        sagitta = (0.5 - (0.5**2 - 0.03**2) ** 0.5) * 1e3
+        assert ds["flat_case_depth"].values == pytest.approx([0.2, sagitta, sagitta], rel=1e-12)
+        forces = ds["contact_force_max"].squeeze(drop=True)
+        # each case is the run of that flat (run's own options, another path to the same flat)
+        single = {"new:length=60": ["--flat-shape", "new", "--flat-length", "60"],
+                  "rounded:length=100,new_length=60": ["--flat-shape", "rounded", "--flat-length", "100",
+                                                       "--flat-new-length", "60"]}  # fmt: skip
+        for name, options in single.items():
+            doc = run_json(capsys, "--speed", "80", *options, "--metrics-only")
+            assert float(forces.sel(flat=name, speed=80.0)) == doc["contact_force_max_N"]
+    # the same cases as [[sweep.flats]] tables, sizes with their units
+    spec = tmp_path / "f.toml"
+    spec.write_text('[sweep]\nspeed = [40, 80]\n[[sweep.flats]]\nshape = "new"\nlength = "6 cm"\n')
+    assert main(["sweep", "--spec", str(spec), "--out", str(tmp_path / "t.nc"), "--workers", "1"]) == 0
+    with xr.open_dataset(tmp_path / "t.nc") as t, xr.open_dataset(path) as ds:
+        assert t["flat"].values.tolist() == ["new:length=60"]
+        assert np.array_equal(t["contact_force_max"].squeeze(drop=True).values,
+                              ds["contact_force_max"].squeeze(drop=True).sel(flat="new:length=60").values)  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "case, needle",
+    [
+        ("new:length=60,length=70", "length is given twice"),
+        ("new:depth=1,length=60", "a new flat takes length, input, not 'depth'"),
+        ("rounded:length=100", "needs depth or new_length"),
+        ("cosine:depth=0.2,,length=60", "'' is not KEY=VALUE"),
+        ("oval:length=3", "the shape 'oval' is not one of cosine, new, rounded"),
+        ("new:length=-4", "a size is a number above 0"),
+        ("cosine:length=60", "a cosine flat needs depth"),
+        ("new:length=60,input=centre", "input = 'centre' is not one of raw, trajectory"),
+        ("new:length=1_20", "write the number without '_'"),
+    ],
+)
+def test_a_bad_flat_case_is_refused_in_one_line(tmp_path, capsys, case, needle):
+    assert main(["sweep", "--out", str(tmp_path / "x.nc"), "--flats", case]) == 2
+    err = capsys.readouterr().err
+    assert needle in err and err.count("\n") == 1
+    assert not list(tmp_path.iterdir())
+
+
+def test_flat_cases_do_not_go_with_the_flat_axes(tmp_path, capsys):
+    assert main(["sweep", "--out", str(tmp_path / "x.nc"), "--flats", "new:length=60", "--flat-length", "50"]) == 2
+    assert "does not go with --flat-length" in capsys.readouterr().err
+
+
+def test_several_studies_are_drawn_together_a_curve_each(tmp_path, capsys):
+    from wheelflat.study.plots import combine_studies, study_figures
+    from wheelflat.study.sweep import open_study
+
+    a, b = tmp_path / "new60.nc", tmp_path / "rounded.nc"
+    base = ["sweep", "--speed", "40,80", "--workers", "1", "--out"]
+    assert main([*base, str(a), "--flat-shape", "new", "--flat-length", "60"]) == 0
+    assert main([*base, str(b), "--flat-shape", "rounded", "--flat-depth", "0.9", "--flat-length", "100"]) == 0
+    assert main(["plot", str(a), str(b), "--metric", "contact_force_max"]) == 0
+    assert (tmp_path / "new60_rounded_contact_force_max_vs_speed.png").exists()
+    capsys.readouterr()
+    ds = combine_studies([open_study(a), open_study(b)], ["new60", "rounded"])
+    ax = dict(study_figures(ds, metrics=["contact_force_max"]))["contact_force_max_vs_speed"].axes[0]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert len(ax.get_lines()) == 2 and len(labels) == 2  # one curve per study: no blank combinations
+    assert "flat_depth" not in labels[0] and "flat_shape = new" in labels[0]  # a new flat's depth is its chord's
+    with open_study(a) as one:
+        mine = ds["contact_force_max"].sel(study="new60")
+        for dim in ("flat_depth", "flat_length", "flat_shape"):
+            mine = mine.dropna(dim, how="all")
+        assert np.array_equal(mine.squeeze(drop=True).values, one["contact_force_max"].squeeze(drop=True).values)
+    c = tmp_path / "cases.nc"
+    assert main([*base, str(c), "--flats", "new:length=60"]) == 0
+    capsys.readouterr()
+    assert main(["plot", str(a), str(c)]) == 2
+    assert "cannot be drawn together: their axes differ" in capsys.readouterr().err
+
+
+def test_a_study_runs_research_cases_on_request_and_records_them(tmp_path, capsys):
+    import xarray as xr
+
+    path = tmp_path / "heavy.nc"
+    args = ["sweep", "--out", str(path), "--set", "wagon.Mc=40000,60000", "--speed", "60", "--revolutions", "0.6",
+            "--workers", "1"]  # fmt: skip
+    assert main(args) == 2
+    assert "wagon.carbody_mass = 60000 kg is outside the plausible range" in capsys.readouterr().err
+    assert not path.exists()
+    assert main([*args, "--allow-implausible"]) == 0
+    assert capsys.readouterr().err.count("warning: wagon.carbody_mass = 60000 kg") == 1
+    with xr.open_dataset(path) as ds:
+        assert json.loads(ds.attrs["implausible_json"]) == ["wagon.carbody_mass = 60000 kg"]
+        assert np.isfinite(ds["contact_force_max"]).all()

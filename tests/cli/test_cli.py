@@ -232,7 +232,8 @@ def test_two_axle_run_dataset_has_a_wheel_dimension(tmp_path, capsys):
         assert wheels[0]["contact_force_max_N"] == pytest.approx(float(ds["Q"][0].max()))
         assert ds.attrs["metric_carbody_pitch_acceleration_max_rad_s2"] == pytest.approx(float(abs(ds["ap"]).max()))
     header = (tmp_path / "run.csv").read_text().splitlines()[0]
-    assert "Q_1 [N]" in header and "Q_2 [N]" in header and "pc [rad]" in header
+    assert "contact_force_wheel_1 [N]" in header and "contact_force_wheel_2 [N]" in header
+    assert "carbody_pitch [rad]" in header
     assert (tmp_path / "run.png").stat().st_size > 10_000
 
 

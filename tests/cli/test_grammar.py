@@ -121,3 +121,37 @@ def test_a_number_with_another_unit_is_refused_naming_the_option_and_its_unit(ar
     assert main(["run", *args]) == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith(f"error: {args[0]} = {args[1]!r}: give a number [") and len(err.splitlines()) == 1
+
+
+def test_the_instruments_positions_cutoffs_and_rates_take_their_units(capsys):
+    base = ["run", "--json", "--revolutions", "1.2", "--speed", "80"]
+    assert main([*base, "--at", "0.3,0.9", "--wild", "-0.6", "--wild-cutoff", "1000", "--axlebox-cutoff", "2000",
+                 "--signal-rate", "50000"]) == 0  # fmt: skip
+    plain = json.loads(capsys.readouterr().out)
+    assert main([*base, "--at", "30 cm,0.9 m", "--wild", "-60 cm", "--wild-cutoff", "1 kHz", "--axlebox-cutoff",
+                 "2 kHz", "--signal-rate", "50 kHz"]) == 0  # fmt: skip
+    assert json.loads(capsys.readouterr().out) == plain
+    assert main([*base, "--at", "0.3 kg"]) == 2
+    assert "'0.3 kg' is not a number (track positions [m]" in capsys.readouterr().err
+
+
+def test_a_limits_threshold_step_and_resolution_take_their_units(capsys):
+    base = ["limit", "--json", "--speed", "40:80"]
+    assert main([*base, "--threshold", "160", "--step", "20", "--resolution", "3.6"]) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert main([*base, "--threshold", "0.16 MN", "--step", "20 km/h", "--resolution", "1 m/s"]) == 0
+    assert json.loads(capsys.readouterr().out) == plain
+    for bad, needle in (("inf", "give a finite threshold [kN]"), ("160 MPa", "give a number [kN] or one with")):
+        assert main([*base, "--threshold", bad]) == 2
+        assert needle in capsys.readouterr().err
+
+
+def test_a_studys_flat_sizes_take_their_units_item_by_item():
+    from wheelflat.study.spec import parse_values
+
+    assert parse_values("flat_depth", "0.2,400 um,0.06 cm") == [0.2, 0.4, 0.6]
+    assert parse_values("flat_length", [60, "8 cm"]) == [60.0, 80.0]
+    from wheelflat import ParameterError
+
+    with pytest.raises(ParameterError, match="--flat-depth"):
+        parse_values("flat_depth", "0.2,4 kg")

@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 
 from ..params.files import speed_values
+from ..params.parameters import ParameterError
 from .app import UserError, app, work_done
 from .case import case_from_options, flat_from_options
 from .options import (
@@ -32,9 +33,13 @@ from .options import (
 @app.command()
 def limit(
     ctx: typer.Context,
-    threshold: Annotated[
-        float,
-        typer.Option(help="The threshold, in the quantity's unit: kN (forces), kN m (moment), MPa (stresses), m/s^2."),
+    threshold_text: Annotated[
+        str,
+        typer.Option(
+            "--threshold",
+            help="The threshold, in the quantity's unit, kN (forces), kN m (moment), MPa (stresses), m/s^2, or with "
+            "its own ('0.35 MN', '120 MPa').",
+        ),
     ],
     quantity: Annotated[
         str,
@@ -51,10 +56,13 @@ def limit(
             "40,60,80; a unit may follow ('10:120 km/h', '3:33 m/s')."
         ),
     ] = "10:120",
-    step: Annotated[
-        float | None, typer.Option(help="The grid's step over a range MIN:MAX [km/h] [default: 5].")
+    step_text: Annotated[
+        str | None,
+        typer.Option("--step", help="The grid's step over a range MIN:MAX [km/h], or with its unit [default: 5]."),
     ] = None,
-    resolution: Annotated[float, typer.Option(help="Width of the final bracket [km/h].")] = 0.5,
+    resolution_text: Annotated[
+        str, typer.Option("--resolution", help="Width of the final bracket [km/h], or with its unit ('1 m/s').")
+    ] = "0.5",
     wagon: WagonOption = None,
     track: TrackOption = None,
     flat_depth: FlatDepthOption = None,
@@ -64,18 +72,23 @@ def limit(
     set_: SetOption = None,
     spec: SpecOption = None,
     revolutions: RevolutionsOption = None,
-    wild: Annotated[
-        float | None,
+    wild_text: Annotated[
+        str | None,
         typer.Option(
+            "--wild",
             help="With --quantity wild_reading: the centre of the detector's first crib [m], a track position "
-            "(x = 0 where the flat's centre first meets the rail) [default: 0]."
+            "(x = 0 where the flat's centre first meets the rail) [default: 0].",
         ),
     ] = None,
     wild_cribs: WildCribsOption = 4,
-    wild_cutoff: WildCutoffOption = None,
-    signal_rate: Annotated[
-        float | None,
-        typer.Option(help="With --quantity wild_reading: the detector's sampling rate [Hz] [default: the solver's]."),
+    wild_cutoff_text: WildCutoffOption = None,
+    signal_rate_text: Annotated[
+        str | None,
+        typer.Option(
+            "--signal-rate",
+            help="With --quantity wild_reading: the detector's sampling rate [Hz], or with its unit ('50 kHz') "
+            "[default: the solver's].",
+        ),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")] = False,
     plot_to: Annotated[
@@ -86,9 +99,17 @@ def limit(
 ) -> None:
     """The highest speed in a range at which a quantity stays below a threshold at every speed up to it."""
     allow_implausible_here(ctx, allow_implausible)
+    step = number(step_text, "--step", "km/h")
+    resolution = float(number(resolution_text, "--resolution", "km/h") or 0.0)
+    if not (math.isfinite(resolution) and resolution > 0):
+        raise UserError(f"--resolution = {resolution:g} km/h: a resolution is above 0")
+    wild = number(wild_text, "--wild", "m")
+    signal_rate = number(signal_rate_text, "--signal-rate", "Hz")
+    wild_cutoff = number(wild_cutoff_text, "--wild-cutoff", "Hz")
     from ..study.limit import LIMIT_QUANTITIES, Detector, limit_quantity, speed_limit
 
     key = limit_quantity(quantity)
+    threshold = threshold_number(threshold_text, key)
     detector = None
     if key == "wild_reading_N":
         detector = Detector(0.0 if wild is None else wild, wild_cribs, wild_cutoff, signal_rate)
@@ -112,7 +133,12 @@ def limit(
     )  # fmt: skip
     grid = [v / 3.6 for v in speeds]
     factor = LIMIT_QUANTITIES[key][1]
-    found = speed_limit(case, settings, key, threshold * factor, grid, resolution / 3.6, detector)
+    from .._util.notice import notice_if_slow
+
+    bisections = max(0, math.ceil(math.log2(max(speeds[1] - speeds[0], resolution) / resolution)))
+    with notice_if_slow(f"limit: up to {len(grid) + bisections} runs ({grid_name}, then halving the bracket to "
+                        f"{resolution:g} km/h), each a second or less once compiled"):  # fmt: skip
+        found = speed_limit(case, settings, key, threshold * factor, grid, resolution / 3.6, detector)
     files = []
     if plot_to is not None:
         from ..outputs.plots import save_figure
@@ -157,3 +183,27 @@ def speed_grid(text: str, step: float | None) -> tuple[list[float], str]:
     if len(parts) == 1:
         return speeds, f"the grid {', '.join(f'{v:g}' for v in speeds)} km/h"
     return speeds, f"the {speeds[1] - speeds[0]:g} km/h grid"
+
+
+def threshold_number(text: str, quantity: str) -> float:
+    """``--threshold`` in the quantity's unit (kN, kN m, MPa, m/s^2: :data:`wheelflat.study.limit
+    .LIMIT_QUANTITIES`): a plain number is in it, one with a unit is converted from that unit's SI form with any
+    prefix (``'0.35 MN'``, ``'1.2e8 Pa'``); refused unless finite."""
+    from ..params.registry import parse_quantity
+    from ..study.limit import LIMIT_QUANTITIES
+
+    unit, factor = LIMIT_QUANTITIES[quantity]
+    si = {"kN": "N", "kN m": "N m", "MPa": "Pa", "m/s^2": "m/s^2"}[unit]
+    try:
+        value = float(text)
+    except ValueError:
+        try:
+            value = parse_quantity("--threshold", text, si) / factor
+        except (ParameterError, ValueError):
+            raise UserError(
+                f"--threshold = {text!r}: give a number [{unit}] or one with its unit ({unit}, or {si} with an SI "
+                "prefix)"
+            ) from None
+    if not math.isfinite(value):
+        raise UserError(f"--threshold = {text!r}: give a finite threshold [{unit}]")
+    return float(f"{value:.15g}")

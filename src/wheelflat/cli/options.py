@@ -29,10 +29,11 @@ SpecOption = Annotated[
 RevolutionsOption = Annotated[float | None, typer.Option(help="Simulated window [wheel revolutions] [default: 2].")]
 WildCribsOption = Annotated[int, typer.Option(help="The detector's instrumented cribs, a sleeper spacing apart.")]
 WildCutoffOption = Annotated[
-    float | None,
+    str | None,
     typer.Option(
-        help="The detector's low-pass filter on each crib's reading [Hz] (4th-order Butterworth, causal; detectors "
-        "use 0.5-1 kHz) [default: none]."
+        "--wild-cutoff",
+        help="The detector's low-pass filter on each crib's reading [Hz], or with its unit ('1 kHz') (4th-order "
+        "Butterworth, causal; detectors use 0.5-1 kHz) [default: none].",
     ),
 ]
 
@@ -73,9 +74,12 @@ def positions(text: str, name: str = "--at") -> list[float]:
         try:
             values.append(float(item))
         except ValueError:
-            raise UserError(
-                f"{name} = {text!r}: {item.strip()!r} is not a number (track positions [m], comma-separated)"
-            ) from None
+            try:  # with its unit: '30 cm'
+                values.append(float(number(item.strip(), name, "m") or 0.0) if item.strip() else float("nan"))
+            except UserError:
+                raise UserError(
+                    f"{name} = {text!r}: {item.strip()!r} is not a number (track positions [m], comma-separated)"
+                ) from None
     if not values or not all(math.isfinite(v) for v in values):
         raise UserError(f"{name} = {text!r}: give finite track positions [m], comma-separated")
     return values
@@ -95,7 +99,8 @@ def one_speed(text: str) -> float:
 
 #: how a number option reads with its unit written: its unit on the command line, the SI unit whose SI prefixes
 #: it takes, and the factor from that SI unit to its own
-NUMBER_UNITS = {"mm": ("m", 1e3), "s": ("s", 1.0), "MN/m": ("N/m", 1e-6)}
+NUMBER_UNITS = {"mm": ("m", 1e3), "s": ("s", 1.0), "MN/m": ("N/m", 1e-6), "m": ("m", 1.0), "Hz": ("Hz", 1.0),
+                "km/h": ("m/s", 3.6)}  # fmt: skip
 
 
 def number(text: str | None, option: str, unit: str) -> float | None:
@@ -113,6 +118,10 @@ def number(text: str | None, option: str, unit: str) -> float | None:
     try:
         if given.strip() == unit:
             return float(value)
+        if si == "m/s" and given.strip() == "m/s":  # no prefix on a speed: km/h or m/s
+            return float(f"{float(value) * to_unit:.15g}")
+        if si == "m/s":
+            raise ValueError(text)
         out = parse_quantity(option, text, si) * to_unit
     except (ParameterError, ValueError):
         raise UserError(

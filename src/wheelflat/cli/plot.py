@@ -12,7 +12,13 @@ from .app import app
 
 @app.command()
 def plot(
-    study: Annotated[Path, typer.Argument(help="A study written by `wheelflat sweep` (.nc or .zarr).")],
+    studies: Annotated[
+        list[Path],
+        typer.Argument(
+            metavar="STUDY...",
+            help="Studies written by `wheelflat sweep` (.nc or .zarr); several are drawn together, a curve each.",
+        ),
+    ],
     out: Annotated[Path | None, typer.Option(help="Folder for the PNG files (default: beside the study).")] = None,
     metric: Annotated[
         list[str] | None,
@@ -33,14 +39,22 @@ def plot(
     fmt: Annotated[str, typer.Option("--format", help="The figures' file format: png, pdf or svg.")] = "png",
 ) -> None:
     """Draw a study: each metric against one swept axis, a curve per other value; heat maps for two axes."""
-    from ..study.plots import plot_study
+    from ..study.plots import combine_studies, plot_study
     from ..study.sweep import open_study
 
-    ds = open_study(study)
+    opened = []
     try:
-        paths = plot_study(ds, out or study.parent, stem=study.stem, metrics=metric, x=x, thresholds=threshold,
+        for path in studies:
+            opened.append(open_study(path))
+        stems = [p.stem for p in studies]
+        if len(set(stems)) != len(stems):
+            stems = [str(p) for p in studies]
+        ds = opened[0] if len(opened) == 1 else combine_studies(opened, stems)
+        stem = studies[0].stem if len(studies) == 1 else "_".join(p.stem for p in studies)
+        paths = plot_study(ds, out or studies[0].parent, stem=stem, metrics=metric, x=x, thresholds=threshold,
                            fmt=fmt)  # fmt: skip
     finally:
-        ds.close()
+        for d in opened:
+            d.close()
     for p in paths:
         print(f"wrote {p}")

@@ -132,7 +132,22 @@ def run(
         Path | None,
         typer.Option(help="Folder for run.nc and run.json (run.csv with --csv, run.png and flat.png with --plot)."),
     ] = None,
-    csv: Annotated[bool, typer.Option("--csv", help="With --out: also write the time series as run.csv.")] = False,
+    csv: Annotated[
+        bool,
+        typer.Option(
+            "--csv",
+            help="With --out: also write run.csv, every series (the vehicle's, the points', the sensors', the "
+            "detector's) with readable headers in SI units.",
+        ),
+    ] = False,
+    xlsx: Annotated[
+        bool,
+        typer.Option(
+            "--xlsx",
+            help="With --out: also write run.xlsx, the series of --csv, the metrics and the parameters as sheets "
+            "(needs openpyxl: pip install 'wheelflat[xlsx]').",
+        ),
+    ] = False,
     plot: Annotated[
         bool, typer.Option("--plot", help="With --out: also write run.png and flat.png (the flat, its path, Q).")
     ] = False,
@@ -147,18 +162,20 @@ def run(
             "meets the rail, positive in the direction of travel (with --json: points)."
         ),
     ] = None,
-    axlebox_cutoff: Annotated[
-        float | None,
+    axlebox_cutoff_text: Annotated[
+        str | None,
         typer.Option(
-            help="An axlebox accelerometer's cut-off [Hz] (4th-order Butterworth; with --json: "
-            "axlebox_acceleration_max_m_s2)."
+            "--axlebox-cutoff",
+            help="An axlebox accelerometer's cut-off [Hz], or with its unit ('2 kHz') (4th-order Butterworth; "
+            "with --json: axlebox_acceleration_max_m_s2).",
         ),
     ] = None,
-    rail_cutoff: Annotated[
-        float | None,
+    rail_cutoff_text: Annotated[
+        str | None,
         typer.Option(
-            help="Accelerometers on the rail at the --at points, their cut-off [Hz] (4th-order Butterworth; "
-            "points gain rail_acceleration_max_m_s2)."
+            "--rail-cutoff",
+            help="Accelerometers on the rail at the --at points, their cut-off [Hz] or with its unit (4th-order "
+            "Butterworth; points gain rail_acceleration_max_m_s2).",
         ),
     ] = None,
     sleepers: Annotated[
@@ -169,20 +186,23 @@ def run(
             "ballast [N] (points gain sleeper_displacement_max_m and ballast_load_max_N).",
         ),
     ] = False,
-    wild: Annotated[
-        float | None,
+    wild_text: Annotated[
+        str | None,
         typer.Option(
-            help="A wheel-impact-load detector whose first instrumented crib is centred here [m] (track "
-            "positions as --at; with --json: wild)."
+            "--wild",
+            help="A wheel-impact-load detector whose first instrumented crib is centred here [m], or with its "
+            "unit (track positions as --at; with --json: wild).",
         ),
     ] = None,
     wild_cribs: WildCribsOption = 4,
-    wild_cutoff: WildCutoffOption = None,
-    signal_rate: Annotated[
-        float | None,
+    wild_cutoff_text: WildCutoffOption = None,
+    signal_rate_text: Annotated[
+        str | None,
         typer.Option(
-            help="The sensors' sampling rate [Hz] (--axlebox-cutoff, --rail-cutoff, --wild): the solver's divided "
-            "by a whole number; default the solver's. Their largest readings are the samples'; in --out, on t_signal."
+            "--signal-rate",
+            help="The sensors' sampling rate [Hz], or with its unit ('50 kHz') (--axlebox-cutoff, --rail-cutoff, "
+            "--wild): the solver's divided by a whole number; default the solver's. Their largest readings are the "
+            "samples'; in --out, on t_signal.",
         ),
     ] = None,
     force: Annotated[bool, typer.Option("--force", help="Replace existing run files in --out.")] = False,
@@ -190,11 +210,20 @@ def run(
 ) -> None:
     """Simulate one run and print its metrics."""
     allow_implausible_here(ctx, allow_implausible)
+    axlebox_cutoff = number(axlebox_cutoff_text, "--axlebox-cutoff", "Hz")
+    rail_cutoff = number(rail_cutoff_text, "--rail-cutoff", "Hz")
+    wild = number(wild_text, "--wild", "m")
+    signal_rate = number(signal_rate_text, "--signal-rate", "Hz")
+    wild_cutoff = number(wild_cutoff_text, "--wild-cutoff", "Hz")
     from ..api import check_solver, simulate_system
     from ..model.system import compile_system
 
-    if (plot or csv) and out is None:
-        raise UserError(f"{'--plot' if plot else '--csv'} needs --out DIR to write into")
+    if (plot or csv or xlsx) and out is None:
+        raise UserError(f"{'--plot' if plot else '--csv' if csv else '--xlsx'} needs --out DIR to write into")
+    if xlsx:
+        from ..outputs.tables import check_xlsx
+
+        check_xlsx()  # openpyxl there, before the work
     if metrics_only and out is not None:
         raise UserError("--metrics-only keeps no time series to write: drop --out or --metrics-only")
     if metrics_only and at is not None:
@@ -211,7 +240,7 @@ def run(
     if signal_rate is not None and axlebox_cutoff is None and rail_cutoff is None and wild is None:
         raise UserError("--signal-rate is the sensors' sampling rate: give --axlebox-cutoff, --rail-cutoff or --wild")
     if out is not None and not force:
-        names = ["run.nc", "run.json"] + ["run.csv"] * csv + ["run.png", "flat.png"] * plot
+        names = ["run.nc", "run.json"] + ["run.csv"] * csv + ["run.xlsx"] * xlsx + ["run.png", "flat.png"] * plot
         existing = [n for n in names if (out / n).exists()]
         if existing:
             raise UserError(f"--out {out} already holds {', '.join(existing)}; add --force to replace them")
@@ -242,6 +271,8 @@ def run(
                       wild_cutoff=wild_cutoff)  # first  # fmt: skip
     check_solver(solver, metrics_only)  # before the compile's work
     system = compile_system(case, settings)  # once: checked, announced if long, then marched
+    if xlsx:
+        check_xlsx(system.steps)  # a sheet's rows, before the run
     _say_if_long(system, solver=solver, metrics_only=metrics_only)
     res = simulate_system(system, solver=solver, metrics_only=metrics_only)
     readings = None
@@ -261,7 +292,8 @@ def run(
                         ("track.png", lambda: plot_track_at_impact(res))]  # fmt: skip
     files: list[str] = []
     if out is not None:
-        files = [str(out / n) for n in ["run.nc", "run.json"] + ["run.csv"] * csv + [n for n, _ in figures]]
+        files = [str(out / n) for n in ["run.nc", "run.json"] + ["run.csv"] * csv + ["run.xlsx"] * xlsx
+                 + [n for n, _ in figures]]  # fmt: skip
     doc = {**res.metrics, "wheels": res.wheel_metrics, "files": files, "parameters": res.provenance()}
     if readings is not None:
         doc |= readings.to_json()
@@ -270,7 +302,7 @@ def run(
         doc["rail_defects"] = res.defect_peaks()
     if out is not None:
         extra = None if readings is None else readings.dataset
-        res.save(out, csv=csv, replace=force, extra=extra, document=doc)  # run.json: what --json prints
+        res.save(out, csv=csv, replace=force, extra=extra, document=doc, xlsx=xlsx)  # run.json: what --json prints
         if plot:
             from ..outputs.plots import save_figure
 

@@ -9,7 +9,17 @@ from typing import Annotated, Any
 import typer
 
 from .app import PROGRAM_START_METHOD, Interrupted, UserError, app, as_program, work_done
-from .options import DtOption, RevolutionsOption, SuspensionOption, TrackOption, WildCribsOption, number, positions
+from .options import (
+    AllowImplausibleOption,
+    DtOption,
+    RevolutionsOption,
+    SuspensionOption,
+    TrackOption,
+    WildCribsOption,
+    allow_implausible_here,
+    number,
+    positions,
+)
 
 
 @app.command()
@@ -29,6 +39,15 @@ def sweep(
         str | None, typer.Option(help="Flat shapes: cosine,new,rounded (a new flat's depth follows its length).")
     ] = None,
     flat_input: Annotated[str | None, typer.Option(help="Flat inputs: raw,trajectory [default: each shape's].")] = None,
+    flats: Annotated[
+        list[str] | None,
+        typer.Option(
+            metavar="SHAPE:KEY=VALUE,...",
+            help="A flat case, its own shape and sizes [mm], repeatable, an axis of its own (instead of "
+            "--flat-shape/--flat-depth/--flat-length): cosine:depth=0.2,length=60, new:length=60, "
+            "rounded:depth=0.9,length=100 or rounded:new_length=60,length=100; input=raw|trajectory on any.",
+        ),
+    ] = None,
     contact: Annotated[str | None, typer.Option(help="Contact laws: linear,hertz.")] = None,
     set_: Annotated[
         list[str] | None,
@@ -99,8 +118,10 @@ def sweep(
     ] = 3e3,
     force: Annotated[bool, typer.Option("--force", help="Replace an existing study file.")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object (counts, files) on stdout.")] = False,
+    allow_implausible: AllowImplausibleOption = False,
 ) -> None:
     """Run a parameter study on Dask; resumable: rerun the same command to finish an interrupted one."""
+    allow_implausible_here(ctx, allow_implausible)
     import os
 
     from ..study.signals import SignalSpec
@@ -130,7 +151,7 @@ def sweep(
     if dt is not None:
         settings["dt"] = number(dt, "--dt", "s")
     options = {"wagon": wagon, "speed": speed, "flat_depth": flat_depth, "flat_length": flat_length,
-               "flat_shape": flat_shape, "flat_input": flat_input, "contact": contact}  # fmt: skip
+               "flat_shape": flat_shape, "flat_input": flat_input, "contact": contact, "flat": flats}  # fmt: skip
     study = build_spec(
         spec_file=spec, options=options, sets=set_, track=track, settings=settings, suspension=suspension
     )

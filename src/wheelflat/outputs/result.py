@@ -269,13 +269,15 @@ class Result:
 
     def save(
         self, out_dir: str | Path, stem: str = "run", csv: bool = False, replace: bool = True,
-        extra: xr.Dataset | None = None, document: dict[str, Any] | None = None,
+        extra: xr.Dataset | None = None, document: dict[str, Any] | None = None, xlsx: bool = False,
     ) -> list[Path]:  # fmt: skip
         """Write ``stem.nc`` (netCDF; with the ``extra`` variables of :meth:`to_dataset`) and ``stem.json``
-        (metrics + parameters; or ``document``, as ``run --json`` prints it), and ``stem.csv`` with ``csv=True``,
-        all or none. A warning comes first when a
-        file would be over :data:`LARGE_FILE` bytes. With ``replace=False`` an existing file is never replaced
-        (:func:`wheelflat._util.io.write_atomic_many`).
+        (metrics + parameters; or ``document``, as ``run --json`` prints it), ``stem.csv`` with ``csv=True``
+        (every series, the vehicle's and ``extra``'s, readable headers with units:
+        :func:`wheelflat.outputs.tables.series_table`) and ``stem.xlsx`` with ``xlsx=True`` (that table, the
+        metrics and the parameters: :func:`wheelflat.outputs.tables.write_xlsx`), all or none. A warning comes
+        first when a file would be over :data:`LARGE_FILE` bytes. With ``replace=False`` an existing file is
+        never replaced (:func:`wheelflat._util.io.write_atomic_many`).
 
         Returns the paths written.
         """
@@ -297,9 +299,14 @@ class Result:
             (out / f"{stem}.nc", lambda p: ds.to_netcdf(p)),
             (out / f"{stem}.json", lambda p: p.write_text(json.dumps(doc, indent=2) + "\n")),
         ]
-        if csv:
-            df = self.to_dataframe()
-            items.append((out / f"{stem}.csv", lambda p: df.to_csv(p, float_format="%.9g")))
+        if csv or xlsx:
+            from .tables import series_table, write_xlsx
+
+            df = series_table(self.series, VARIABLES, self._variables(), extra)
+            if csv:
+                items.append((out / f"{stem}.csv", lambda p: df.to_csv(p, float_format="%.9g")))
+            if xlsx:
+                items.append((out / f"{stem}.xlsx", lambda p: write_xlsx(p, df, doc)))
         _io.write_atomic_many(items, replace=replace)
         return [path for path, _ in items]
 

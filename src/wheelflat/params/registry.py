@@ -18,14 +18,14 @@ from dataclasses import dataclass
 
 from ..errors import ParameterError
 
-#: within :func:`allow_implausible`: the names already warned about (each once); None outside it
+#: within :func:`allow_implausible`: the values already warned about (each once); None outside it
 _ALLOWING: contextvars.ContextVar[set[str] | None] = contextvars.ContextVar("wheelflat_implausible", default=None)
 
 
 @contextlib.contextmanager
 def allow_implausible() -> Iterator[None]:
     """Within it, a value outside its plausible range that is physically possible (:func:`possible`) is taken
-    with one warning line naming it (each parameter once), not refused: a research case (the decoupling limit of
+    with one warning line naming it (each value once), not refused: a research case (the decoupling limit of
     a very long wheelbase, a carbody heavier than any wagon's). What cannot be (a negative mass, a wheelbase
     shorter than the wheel) is still refused. ``run --allow-implausible``, ``simulate(allow_implausible=True)``;
     the result's provenance lists each such value (``implausible``)."""
@@ -49,13 +49,13 @@ def possible(value: float, lo: float) -> bool:
 
 
 def take_implausible(name: str, message: str) -> bool:
-    """Under :func:`allow_implausible`: warn (once per ``name``) that ``message``'s value is taken, and say so;
-    outside it: False, the caller refuses."""
+    """Under :func:`allow_implausible`: warn (once per value of ``name``) that ``message``'s value is taken, and
+    say so; outside it: False, the caller refuses."""
     warned = _ALLOWING.get()
     if warned is None:
         return False
-    if name not in warned:
-        warned.add(name)
+    if message not in warned:  # each value once, however often its object is checked again
+        warned.add(message)
         warnings.warn(f"{message}: taken, as asked (--allow-implausible: a research case)", stacklevel=2)
     return True
 

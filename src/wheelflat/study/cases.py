@@ -17,10 +17,20 @@ from typing import Any
 from .._util.version import __version__
 from ..model.scenario import Scenario
 from ..params import presets
-from ..params.parameters import AnyFlat, Contact, Flat, NewFlat, RoundedFlat, SolverSettings, Track, Wagon
+from ..params.parameters import (
+    AnyFlat,
+    Contact,
+    Flat,
+    NewFlat,
+    ParameterError,
+    RoundedFlat,
+    SolverSettings,
+    Track,
+    Wagon,
+)
 from ..solve.reference import MARCH_VERSION
 from ..track.kernel import KERNEL_VERSION
-from .spec import NAMED_AXES, SweepSpec, canonical_parameter
+from .spec import NAMED_AXES, SweepSpec, canonical_parameter, flat_case
 
 #: most cases a study may have unless asked (``max_cases``, ``--max-cases``): a slipped range step would
 #: otherwise build millions of cases before anything is said
@@ -81,7 +91,7 @@ class CaseBuilder:
                 groups[group] = self._one(Contact(law=case["contact"], **ch))
             else:
                 groups[group] = self._one(groups[group].replace(**ch))
-        flat = self._one(swept_flat(case))
+        flat = self._one(swept_flat(case, groups["wagon"].wheel_radius))
         return groups["wagon"], groups["track"], groups["contact"], flat, case["speed"] / 3.6
 
     def scenario(self, case: dict[str, Any]) -> Scenario:
@@ -89,15 +99,33 @@ class CaseBuilder:
         return Scenario(*self.parts(case))
 
 
-def swept_flat(case: dict[str, Any]) -> AnyFlat:
+def swept_flat(case: dict[str, Any], wheel_radius: float | None = None) -> AnyFlat:
     """The flat of a study's case: its shape (default the paper's), sizes [mm] and input (default the
-    shape's own). A new flat's depth follows from its length, whatever ``flat_depth`` says."""
+    shape's own). A new flat's depth follows from its length, whatever ``flat_depth`` says. A case of the flat
+    axis (:func:`wheelflat.study.spec.flat_case`) is its own shape and sizes; a rounded one given by the new
+    flat it wore from (``new_length``) takes the wheel's radius [m]."""
+    if "flat" in case:
+        return case_flat(flat_case(case["flat"]), wheel_radius)
     shape, length = case.get("flat_shape", "cosine"), case["flat_length"] * 1e-3
     mode = {"input": case["flat_input"]} if "flat_input" in case else {}
     if shape == "new":
         return NewFlat(length=length, **mode)
     cls = RoundedFlat if shape == "rounded" else Flat
     return cls(depth=case["flat_depth"] * 1e-3, length=length, **mode)
+
+
+def case_flat(case: dict[str, Any], wheel_radius: float | None) -> AnyFlat:
+    """The flat of a flat case (:func:`wheelflat.study.spec.flat_case`, sizes in mm)."""
+    mode = {"input": case["input"]} if "input" in case else {}
+    length = case["length"] * 1e-3
+    if case["shape"] == "new":
+        return NewFlat(length=length, **mode)
+    if case["shape"] == "rounded" and "new_length" in case:
+        if wheel_radius is None:
+            raise ParameterError("a rounded flat worn from a new one needs the wheel's radius")
+        return RoundedFlat.worn_from(case["new_length"] * 1e-3, length, wheel_radius, **mode)
+    cls = RoundedFlat if case["shape"] == "rounded" else Flat
+    return cls(depth=case["depth"] * 1e-3, length=length, **mode)
 
 
 def case_parameters(spec: SweepSpec, case: dict[str, Any]) -> tuple[Wagon, Track, Contact, AnyFlat, float]:

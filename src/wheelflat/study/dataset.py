@@ -23,6 +23,40 @@ from .spec import BASIC_AXES, NAME_AXES, NAMED_AXES, SweepSpec
 from .store import wheels_of
 
 
+def _implausible(spec: SweepSpec) -> list[str]:
+    """The values of the study's parameter axes and fixed changes outside their plausible ranges (what
+    ``--allow-implausible`` let through), as ``"wagon.wheelbase = 40 m"``."""
+    from .spec import canonical_parameter
+
+    out = []
+    pairs = [(n, v) for n, values in spec.axes.items() if n not in NAMED_AXES for v in values]
+    pairs += [(n, v) for n, v in spec.base.items() if isinstance(v, int | float) and not isinstance(v, bool)]
+    for name, value in pairs:
+        p = lookup(canonical_parameter(name))
+        if not p.plausible(float(value)):
+            out.append(f"{p.name} = {float(value):g} {p.unit}")
+    return out
+
+
+def _flat_case_coords(spec: SweepSpec, dim: str) -> dict[str, Any]:
+    """What each case of the flat axis is: its shape, length and depth [mm] as coordinates on it, the depth the
+    flat's own (a new flat's its chord's, on the first wagon's wheel; a worn one's the new flat's it keeps)."""
+    from ..inputs.wheel_profile import flat_depth
+    from .cases import case_flat
+    from .spec import flat_case
+
+    radius = CaseBuilder(spec).parts({name: spec.axes[name][0] for name in spec.axes})[0].wheel_radius
+    flats = [case_flat(flat_case(name), radius) for name in spec.axes["flat"]]
+    return {
+        "flat_case_shape": (dim, np.array([f.shape for f in flats]), {"long_name": "the flat case's shape"}),
+        "flat_case_length": (dim, np.array([getattr(f, "length", np.nan) * 1e3 for f in flats]),
+                             {"long_name": "the flat case's length 2l", "units": "mm"}),
+        "flat_case_depth": (dim, np.array([flat_depth(f, radius) * 1e3 for f in flats]),
+                            {"long_name": "the flat case's depth", "units": "mm",
+                             "comment": f"a new flat's is its chord's, on a wheel of radius {radius:g} m"}),
+    }  # fmt: skip
+
+
 def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) -> Any:
     """The study as an xarray Dataset: one dimension per axis, metrics as variables, provenance attributes."""
     import xarray as xr
@@ -39,6 +73,8 @@ def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) 
             attrs["comment"] = "not the new flat's: its depth is its chord's sagitta, set by its length"
         values = np.array(spec.axes[axis], dtype=object if axis in NAME_AXES else float)
         coords[dim] = (dim, values.astype(str) if values.dtype == object else values, attrs)
+        if axis == "flat":
+            coords |= _flat_case_coords(spec, dim)
     data = {}
     for key, metric in METRICS.items():
         if metric.variable is None:  # the speed: an axis of the study
@@ -73,6 +109,7 @@ def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) 
         "Conventions": "CF-1.10",
         "wheelflat_version": __version__,
         "sweep_spec_json": json.dumps(spec.to_dict()),
+        "implausible_json": json.dumps(_implausible(spec)),
         "base_parameters_json": json.dumps(base),
         "solver_settings_json": json.dumps(spec.settings.to_dict()),
     }

@@ -66,8 +66,9 @@ def _fixed(ds: Any) -> str:
     chord's (the ``flat_depth`` axis does not apply to it) and a depth axis of a flat that has none is left out."""
     parts = []
     shapes = [str(v) for v in ds["flat_shape"].values] if "flat_shape" in ds.dims else ["cosine"]
+    cases = "flat" in ds.dims  # a flat axis of cases: each its own shape and sizes, the others' axes not theirs
     for d in ds.dims:
-        if ds.sizes[d] != 1:
+        if ds.sizes[d] != 1 or (cases and d in ("flat_shape", "flat_depth", "flat_length")):
             continue
         v = ds[d].values[0]
         if d == "flat_depth" and shapes == ["new"]:
@@ -218,6 +219,8 @@ def study_figures(ds: Any, metrics: Any = None, x: str | None = None, thresholds
         ylabel = _metric_label(name, unit)
         xpos, xlabels = _positions(ds[xdim].values)
         stacked = var.stack(curve=others).transpose(xdim, "curve") if others else var.expand_dims("curve", -1)
+        if others:  # the combinations no study holds (studies drawn together, joined on their axes): no curve
+            stacked = stacked.dropna("curve", how="all")
         n_curves = stacked.sizes["curve"]
         numeric_other = len(others) == 1 and ds[others[0]].dtype.kind in "fiu"
         panels: list[tuple[str, Any]] = [("", stacked)]
@@ -238,7 +241,12 @@ def study_figures(ds: Any, metrics: Any = None, x: str | None = None, thresholds
                 sel = block.isel(curve=j)
                 label = None
                 if "curve" in sel.coords and k <= MAX_LEGEND and others:
-                    label = ", ".join(_value(ds, d, sel[d].values[()]) for d in others if d in sel.coords)
+                    shown = [d for d in others if d in sel.coords]
+                    if "flat_shape" in shown and str(sel["flat_shape"].values[()]) == "new":
+                        shown.remove("flat_depth") if "flat_depth" in shown else None  # a new flat's is its chord's
+                    label = ", ".join(_value(ds, d, sel[d].values[()]) for d in shown)
+                if not np.isfinite(sel.values.astype(float)).any():  # a combination no study holds
+                    continue
                 ax.plot(xpos, sel.values.ravel() * scale, "-o", ms=3, color=colours[j], label=label)
             if k > MAX_LEGEND and numeric_other:
                 vals = ds[others[0]].values.astype(float)
@@ -319,3 +327,23 @@ def plot_study(ds: Any, out_dir: Any, stem: str = "study", metrics: Any = None, 
         save_figure(fig, path)
         paths.append(path)
     return paths
+
+
+def combine_studies(studies: list[Any], names: list[str]) -> Any:
+    """Several studies as one dataset to draw together: along a ``study`` axis (labelled ``names``), their
+    other axes joined (a value one study lacks is blank there and drawn by none); refused in one line where
+    their axes differ in kind (one sweeps a dimension the other has not)."""
+    import pandas as pd
+    import xarray as xr
+
+    from ..params.parameters import ParameterError
+
+    dims = [set(map(str, ds.dims)) for ds in studies]
+    for name, d in zip(names[1:], dims[1:], strict=True):
+        if d != dims[0]:
+            raise ParameterError(
+                f"{names[0]} and {name} cannot be drawn together: their axes differ ({', '.join(sorted(dims[0]))} "
+                f"against {', '.join(sorted(d))})"
+            )
+    return xr.concat(studies, dim=pd.Index(names, name="study"), join="outer", combine_attrs="drop_conflicts",
+                     data_vars="all", coords="different", compat="equals")  # fmt: skip

@@ -31,15 +31,80 @@ BASIC_AXES: dict[str, tuple[str, str]] = {
 OPTIONAL_AXES: dict[str, tuple[str, str]] = {
     "flat_shape": ("flat shape (cosine, new, rounded)", ""),
     "flat_input": ("what the flat feeds the contact (raw, trajectory)", ""),
+    "flat": ("flat case: its shape and sizes [mm]", ""),
 }
 #: every named axis (not a --set parameter): its long name and unit
 NAMED_AXES = BASIC_AXES | OPTIONAL_AXES
 #: the axes whose values are names, not numbers
-NAME_AXES = ("wagon", "contact", "flat_shape", "flat_input")
+NAME_AXES = ("wagon", "contact", "flat_shape", "flat_input", "flat")
+#: the keys of a flat case (``--flats "new:length=60"``), each with its unit: sizes in mm, the input by name
+FLAT_CASE_KEYS = {"depth": "mm", "length": "mm", "new_length": "mm", "input": ""}
+#: the keys each shape of a flat case takes, the first ones needed
+FLAT_CASE_SHAPES = {"cosine": (("depth", "length"), ("input",)), "new": (("length",), ("input",)),
+                    "rounded": (("length",), ("depth", "new_length", "input"))}  # fmt: skip
 #: the shapes a study sweeps (a measured profile is one wheel, not a size to sweep)
 SWEPT_SHAPES = ("cosine", "new", "rounded")
 
 NOT_SCALAR = {"name", "source", "law"}
+
+
+def flat_case(text: str | dict[str, Any]) -> dict[str, Any]:
+    """One case of a study's flat axis from ``SHAPE:key=value,...`` (``cosine:depth=0.2,length=60``,
+    ``new:length=60``, ``rounded:depth=0.9,length=100`` or ``rounded:new_length=60,length=100``, the worn flat
+    keeping the new one's depth; ``input=raw|trajectory`` on any) or a ``[[sweep.flats]]`` table of the same
+    keys and ``shape``: its canonical form, ``{"shape": ..., key: value}``, sizes in mm. A key unknown to the
+    shape, repeated, missing, empty, or a size not a positive number is refused in one line."""
+    where = f"--flats {text!r}"
+    if isinstance(text, dict):
+        items = dict(text)
+        shape = items.pop("shape", None)
+        pairs = [(str(k), v) for k, v in items.items()]
+    else:
+        shape, colon, rest = str(text).strip().partition(":")
+        pairs = []
+        for part in rest.split(",") if colon else []:
+            key, eq, value = part.partition("=")
+            if not eq or not key.strip() or not value.strip():
+                raise ParameterError(f"{where}: {part!r} is not KEY=VALUE (keys: {', '.join(FLAT_CASE_KEYS)})")
+            pairs.append((key.strip(), value.strip()))
+    if shape not in FLAT_CASE_SHAPES:
+        raise ParameterError(f"{where}: the shape {shape!r} is not one of {', '.join(FLAT_CASE_SHAPES)}")
+    needed, optional = FLAT_CASE_SHAPES[shape]
+    case: dict[str, Any] = {"shape": shape}
+    for key, value in pairs:
+        if key in case:
+            raise ParameterError(f"{where}: {key} is given twice")
+        if key not in needed + optional:
+            raise ParameterError(f"{where}: a {shape} flat takes {', '.join(needed + optional)}, not {key!r}")
+        if key == "input":
+            if value not in ("raw", "trajectory"):
+                raise ParameterError(f"{where}: input = {value!r} is not one of raw, trajectory")
+            case[key] = value
+            continue
+        if isinstance(value, str) and "_" in value:  # float() would read 1_20 as 120
+            raise ParameterError(f"{where}: {key} = {value!r}: write the number without '_'")
+        try:
+            if isinstance(value, str) and any(c.isalpha() for c in value):  # with its unit: "6 cm", "600 um"
+                number = parse_quantity(f"flat {key}", value, "m") * 1e3
+            else:  # a plain number is in mm
+                number = float(value)
+        except (TypeError, ValueError):
+            raise ParameterError(f"{where}: {key} = {value!r} is not a number of mm") from None
+        if not (math.isfinite(number) and number > 0):
+            raise ParameterError(f"{where}: {key} = {value!r} mm: a size is a number above 0")
+        case[key] = number
+    missing = [k for k in needed if k not in case]
+    if shape == "rounded" and ("depth" in case) == ("new_length" in case):
+        missing.append("depth or new_length (one of them)")
+    if missing:
+        raise ParameterError(f"{where}: a {shape} flat needs {', '.join(missing)}")
+    return case
+
+
+def flat_case_name(case: dict[str, Any]) -> str:
+    """A flat case's label, its canonical string: ``new:length=60``."""
+    keys = [k for k in FLAT_CASE_KEYS if k in case]
+    return f"{case['shape']}:" + ",".join(f"{k}={case[k]:g}" if k != "input" else f"{k}={case[k]}" for k in keys)
 
 
 def canonical_parameter(name: str) -> str:
@@ -63,7 +128,8 @@ def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
     """
     if isinstance(text, list):
         values: list[Any] = list(text)
-        bad = [v for v in values if isinstance(v, bool) or not isinstance(v, int | float | str)]
+        ok = (int, float, str, dict) if name == "flat" else (int, float, str)
+        bad = [v for v in values if isinstance(v, bool) or not isinstance(v, ok)]
         if bad:
             raise ParameterError(f"--{name}: {bad[0]!r} ({type(bad[0]).__name__}) is not a number or a name")
     elif isinstance(text, bool) or not isinstance(text, int | float | str):
@@ -84,6 +150,11 @@ def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
         raise ParameterError(f"--{name} = {text!r} gives no values")
     if len(values) > MAX_AXIS_VALUES:
         raise ParameterError(f"--{name}: {len(values):,} values, more than {MAX_AXIS_VALUES:,} an axis may have")
+    if name == "flat":  # flat cases: each its own shape and sizes, their labels canonical
+        names = [flat_case_name(flat_case(v)) for v in values]
+        if len(set(names)) != len(names):
+            raise ParameterError(f"--flats: the same flat case twice in {names}")
+        return names
     if name in NAME_AXES:
         names = [str(v) for v in values]
         allowed = {"flat_shape": SWEPT_SHAPES, "flat_input": ("raw", "trajectory")}.get(name)
@@ -97,7 +168,16 @@ def parse_values(name: str, text: str | list[Any] | float | int) -> list[Any]:
     out = []
     for v in values:
         try:
-            x = parse_quantity(name, v, unit) if unit is not None else float(v)
+            if (
+                unit is None
+                and name in ("flat_depth", "flat_length")
+                and isinstance(v, str)
+                and any(c.isalpha() for c in v)
+            ):  # a size with its unit: '400 um', '6 cm' [mm]
+                option = "--" + name.replace("_", "-")
+                x = float(f"{parse_quantity(option, v, 'm') * 1e3:.15g}")
+            else:
+                x = parse_quantity(name, v, unit) if unit is not None else float(v)
         except ParameterError:
             raise
         except (TypeError, ValueError):
@@ -137,6 +217,13 @@ class SweepSpec:
         for name in self.axes:
             if name not in NAMED_AXES:
                 canonical_parameter(name)
+        if "flat" in self.axes:
+            clash = [f"--{n.replace('_', '-')}" for n in ("flat_shape", "flat_depth", "flat_length")
+                     if n in self.axes and (n == "flat_shape" or self.axes[n] != DEFAULTS[n])]  # fmt: skip
+            if clash:
+                raise ParameterError(
+                    f"--flats names each flat's shape and sizes: it does not go with {', '.join(clash)}"
+                )
         if "new" in self.axes.get("flat_shape", ()) and len(self.axes["flat_depth"]) > 1:
             raise ParameterError(
                 "--flat-depth with --flat-shape new: a new flat's depth follows from its length (the chord's "
@@ -179,7 +266,7 @@ DEFAULTS: dict[str, list[Any]] = {
 def build_spec(
     *,
     spec_file: Path | None = None,
-    options: dict[str, str | None] | None = None,
+    options: dict[str, str | list[str] | None] | None = None,
     sets: list[str] | None = None,
     track: str | None = None,
     settings: dict[str, Any] | None = None,
@@ -205,8 +292,8 @@ def build_spec(
     if not isinstance(file_sets, dict):
         raise ParameterError(f'{source}: [sweep] set must be a table [sweep.set] of "group.name" = [values]')
     for key in sweep:
-        if key not in NAMED_AXES:
-            hint = f"known: {', '.join(NAMED_AXES)}"
+        if key not in NAMED_AXES and key != "flats" or key == "flat":
+            hint = f"known: {', '.join(k if k != 'flat' else 'flats' for k in NAMED_AXES)}"
             try:
                 p = lookup(key) if "." in key else None
             except ParameterError:
@@ -230,8 +317,9 @@ def build_spec(
         axes[name] = parse_values(name, raw)
     for name in OPTIONAL_AXES:
         given = options.get(name)
-        if given is not None or name in sweep:
-            axes[name] = parse_values(name, given if given is not None else sweep[name])
+        key = "flats" if name == "flat" else name  # [[sweep.flats]]: a table each
+        if given is not None or key in sweep:
+            axes[name] = parse_values(name, given if given is not None else sweep[key])
     if not isinstance(file_sets, dict) or any(isinstance(v, dict) for v in file_sets.values()):
         raise ParameterError(f'{source}: [sweep.set] takes "group.name" = [values], not tables')
     for where, pairs in (

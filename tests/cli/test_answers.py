@@ -159,6 +159,10 @@ def test_a_run_without_a_flat_says_so_and_reports_its_defects_peaks(capsys):
     # the joint is the run's only input: its passage holds the run's largest force
     assert joint["defect"].startswith("dipped joint 10 mrad") and joint["contact_force_max_N"] == [
         pytest.approx(doc["contact_force_max_N"], rel=1e-12)]  # fmt: skip
+    # its P1 (the contact resonance, first) and P2 (the low-passed peak, below the raw one) told apart
+    # (tests/published/test_jenkins_p2.py holds P2 to Jenkins' formula)
+    assert 40 < joint["f2_hz"] < 70
+    assert doc["static_load_N"] < joint["p1_N"][0] and joint["p2_N"][0] <= joint["contact_force_max_N"][0]
     assert main(["run", *args]) == 0
     text = capsys.readouterr().out
     assert "NO FLAT" in text and "per impact" not in text and "WINDOW-DEPENDENT" not in text

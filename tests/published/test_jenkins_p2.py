@@ -31,19 +31,10 @@ from scipy.signal import butter, sosfiltfilt
 import wheelflat as wf
 from wheelflat import Flat
 from wheelflat.inputs.rail import DippedJoint
-from wheelflat.track.continuous import receptance
+from wheelflat.track.continuous import lumped_track
 
 LENGTH = 6.0  # the dip [m]: 3 m of down-slope before the joint, for the transient of its start to decay
 X0 = 0.5 + LENGTH / 2  # the joint's track position [m]
-
-
-def lumped_track(track, speed: float) -> tuple[float, float, float]:
-    """Kt [N/m], Mt [kg], Ct [N s/m] of the track's receptance at the moving load, fitted below 80 Hz."""
-    om = np.linspace(1.0, 2 * math.pi * 80.0, 300)
-    imp = 1.0 / receptance(track, speed, om)
-    (kt, mt), *_ = np.linalg.lstsq(np.c_[np.ones(om.size), -(om**2)], imp.real, rcond=None)
-    ct = np.linalg.lstsq(om[:, None], imp.imag, rcond=None)[0][0]
-    return float(kt), float(mt), float(ct)
 
 
 def jenkins_p2_increase(angle: float, speed: float, mu: float, kt: float, mt: float, ct: float) -> float:
@@ -78,7 +69,13 @@ def test_jenkins_1974_p2_of_a_dipped_joint(speed_kmh):
         before = smooth[np.argmin(np.abs(t - (tj - 0.01)))]
         p2 = smooth[(t > tj) & (t < tj + 0.03)].max() - before
         assert q.min() > 0  # contact kept: the formula has no loss of contact
-        ratios.append(p2 / jenkins_p2_increase(angle, V, wagon.wheel_mass, kt, mt, ct))
+        jenkins = jenkins_p2_increase(angle, V, wagon.wheel_mass, kt, mt, ct)
+        ratios.append(p2 / jenkins)
+        # what a run reports (run --json rail_defects): the same P2 over the static load, and a P1 before it
+        reported = res.joint_forces(res.rail[0])
+        assert reported["f2_hz"] == pytest.approx(f2, rel=1e-12)
+        assert (reported["p2_N"][0] - wagon.static_load) / jenkins == pytest.approx(1.0, abs=0.15)
+        assert reported["p1_N"][0] is not None and reported["p1_N"][0] > wagon.static_load
     assert all(r == pytest.approx(1.0, abs=0.15) for r in ratios), ratios
     # the response is linear in the joint's angle while contact holds: P2 - P0 in proportion to 2 alpha V
     assert max(ratios) - min(ratios) < 0.01 * max(ratios)

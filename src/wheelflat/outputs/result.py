@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,6 +24,15 @@ IMPACT_METRICS = tuple(k for k, m in METRICS.items() if m.accumulates == "impact
 #: how far beyond a rail defect's end its passage is read [m]: a dipped joint's P2 force (the wheelset bouncing
 #: on the track's stiffness, 30-90 Hz) follows the P1 within a quarter of its period, 0.15-0.5 m at 60-200 km/h
 DEFECT_REACH = 1.0
+#: how long after a wheel meets a dipped joint its P1 force is sought [s]: the contact resonance on the rail
+#: (0.5-1.5 kHz) peaks within half a period of it, 0.4 ms for the preset wagon and track
+P1_WINDOW = 2e-3
+#: and its P2 force [s]: the wheelset and the track's mass bouncing on the track's stiffness (30-90 Hz) peak
+#: within a period
+P2_WINDOW = 0.03
+#: how far P1 must stand above the low-passed force at its time to be told from P2, of the static load [-]:
+#: well above the round-off and the filter's ripple, well below a P1 worth naming (Jenkins' P1 - P2: tens of %)
+P1_MARGIN = 0.01
 
 if TYPE_CHECKING:  # pragma: no cover
     import pandas as pd
@@ -131,7 +141,7 @@ class Result:
         """Each rail defect's passage (roughness, spread over its stretch, has none): its description, and each
         wheel's largest contact force from the defect's start to :data:`DEFECT_REACH` beyond its end [N], None
         where the window does not reach it."""
-        from ..inputs.rail import RailRoughness
+        from ..inputs.rail import DippedJoint, RailRoughness
         from .points import wheel_tracks
 
         self._need_series()
@@ -146,8 +156,53 @@ class Result:
             for w in range(Q.shape[0]):
                 inside = (x[w] >= a) & (x[w] <= b + DEFECT_REACH)
                 peaks.append(float(Q[w][inside].max()) if inside.any() else None)
-            out.append({"defect": d.describe(), "contact_force_max_N": peaks})
+            entry: dict[str, Any] = {"defect": d.describe(), "contact_force_max_N": peaks}
+            if isinstance(d, DippedJoint):
+                entry |= self.joint_forces(d)
+            out.append(entry)
         return out
+
+    def joint_forces(self, joint: Any) -> dict[str, Any]:
+        """A dipped joint's P1 and P2 forces at each wheel [N] (Jenkins et al. 1974): P2, the wheelset and the
+        track's mass on the track's stiffness, is the largest contact force low-passed at 3 f2 (zero-phase, 4th
+        order; f2 = sqrt(Kt / (Mu + Mt)) / 2 pi of the lumped track, :func:`wheelflat.track.continuous
+        .lumped_track`) within :data:`P2_WINDOW` after the wheel meets the joint; P1, the contact resonance, the
+        contact force's first maximum within :data:`P1_WINDOW`, where it is separable from P2 (it stands above
+        the low-passed force there by :data:`P1_MARGIN` of the static load), else None. ``f2_hz`` with them;
+        None where the window ends too soon."""
+        from scipy.signal import butter, sosfiltfilt
+
+        from ..track.continuous import lumped_track
+        from .points import wheel_tracks
+
+        kt, mt, _ = lumped_track(self.track, self.speed)
+        f2 = math.sqrt(kt / (self.wagon.wheel_mass + mt)) / (2 * math.pi)
+        t = np.asarray(self.series["t"])
+        x = wheel_tracks(self)
+        Q = np.atleast_2d(self.series["Q"])
+        low = butter(4, 3 * f2, fs=1 / self.settings.dt, output="sos")
+        p1: list[float | None] = []
+        p2: list[float | None] = []
+        for w in range(Q.shape[0]):
+            met = np.flatnonzero(x[w] >= joint.position)
+            if met.size == 0 or t[met[0]] + P2_WINDOW > t[-1]:
+                p1.append(None)
+                p2.append(None)
+                continue
+            tj = t[met[0]]
+            smooth = sosfiltfilt(low, Q[w])
+            after = (t >= tj) & (t <= tj + P2_WINDOW)
+            k2 = np.flatnonzero(after)[np.argmax(smooth[after])]
+            q = Q[w]
+            window = np.flatnonzero((t >= tj) & (t <= tj + P1_WINDOW))
+            inner = window[(window > 0) & (window < q.size - 1)]
+            peaks = inner[(q[inner] >= q[inner - 1]) & (q[inner] > q[inner + 1])]  # the first local maximum
+            p2.append(float(smooth[k2]))
+            # P1 stands out of the low-passed force (the contact resonance is what the low-pass takes out);
+            # a maximum the low-pass keeps is P2's own rise
+            separable = peaks.size > 0 and q[peaks[0]] - smooth[peaks[0]] > P1_MARGIN * self.wagon.static_load
+            p1.append(float(q[peaks[0]]) if separable else None)
+        return {"p1_N": p1, "p2_N": p2, "f2_hz": f2}
 
     @property
     def wheel_metrics(self) -> list[dict[str, Any]]:
@@ -399,6 +454,15 @@ class Result:
             for d in self.defect_peaks():
                 peaks = ", ".join("not reached" if q is None else f"{q / 1e3:.2f} kN" for q in d["contact_force_max_N"])
                 lines.append(f"  over {d['defect']}: peak contact force {peaks}")
+                if "p2_N" in d:
+                    pairs = ", ".join(
+                        "not reached"
+                        if b is None
+                        else ("P1 not separable" if a is None else f"P1 {a / 1e3:.2f} kN")
+                        + ("" if b is None else f", P2 {b / 1e3:.2f} kN")
+                        for a, b in zip(d["p1_N"], d["p2_N"], strict=True)
+                    )
+                    lines.append(f"    P1, P2 (Jenkins; P2 low-passed at 3 x {d['f2_hz']:.0f} Hz): {pairs}")
         return "\n".join(lines)
 
     def passages(self) -> Passages:

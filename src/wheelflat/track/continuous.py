@@ -94,6 +94,22 @@ RESPONSES = {
 }
 
 
+def lumped_track(track: Track, speed: float, band_hz: float = 80.0) -> tuple[float, float, float]:
+    """The track at the moving load as one mass on a spring and damper, fitted to its receptance below
+    ``band_hz`` [Hz] (least squares: Re 1/alpha = Kt - Mt w^2, Im 1/alpha = Ct w): ``(Kt [N/m], Mt [kg], Ct
+    [N s/m])``, the lumped track of Jenkins et al. (1974) for the P2 force of a dipped joint, whose frequency is
+    ``sqrt(Kt / (Mu + Mt)) / 2 pi`` with the wheel's unsprung mass Mu.
+
+    Reference: Jenkins, Stephenson, Clayton, Morland & Lyon, "The effect of track and vehicle parameters on
+    wheel/rail vertical dynamic forces", Railway Engineering Journal 3 (1974) 2-16.
+    """
+    om = np.linspace(1.0, 2 * math.pi * band_hz, 300)
+    imp = 1.0 / receptance(track, speed, om)
+    (kt, mt), *_ = np.linalg.lstsq(np.c_[np.ones(om.size), -(om**2)], imp.real, rcond=None)
+    ct = np.linalg.lstsq(om[:, None], imp.imag, rcond=None)[0][0]
+    return float(kt), float(mt), float(ct)
+
+
 def moving_frame_response(
     track: Track, speed: float, omega: FloatArray | float, offset: FloatArray | float, quantity: str
 ) -> NDArray[np.complex128]:

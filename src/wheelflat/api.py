@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 from .inputs.rail import AnyRailDefect
 from .model.scenario import Scenario, expect_type, running_speed
 from .model.system import System, compile_system
@@ -78,20 +80,16 @@ def simulate(
     """
     if solver not in SOLVERS:
         raise ParameterError(f"solver = {solver!r} is not one of {', '.join(SOLVERS)}")
-    if allow_implausible:
-        with allowing_implausible():
-            return simulate(wagon=wagon, track=track, speed=speed, speed_kmh=speed_kmh, flat=flat, contact=contact,
-                            settings=settings, dt=dt, revolutions=revolutions, solver=solver,
-                            metrics_only=metrics_only, green=green, rail=rail)  # fmt: skip
-    scenario = Scenario.build(wagon=wagon, track=track, contact=contact, flat=flat, speed=speed, speed_kmh=speed_kmh,
-                              rail=rail)  # fmt: skip
-    expect_type("settings", settings, (SolverSettings, type(None)), "a SolverSettings")
-    s = SolverSettings() if settings is None else settings
-    if dt is not None:
-        s = s.replace(dt=dt)
-    if revolutions is not None:
-        s = s.replace(revolutions=revolutions)
-    return simulate_scenario(scenario, s, solver=solver, metrics_only=metrics_only, green=green)
+    with allowing_implausible() if allow_implausible else contextlib.nullcontext():
+        scenario = Scenario.build(wagon=wagon, track=track, contact=contact, flat=flat, speed=speed,
+                                  speed_kmh=speed_kmh, rail=rail)  # fmt: skip
+        expect_type("settings", settings, (SolverSettings, type(None)), "a SolverSettings")
+        s = SolverSettings() if settings is None else settings
+        if dt is not None:
+            s = s.replace(dt=dt)
+        if revolutions is not None:
+            s = s.replace(revolutions=revolutions)
+        return simulate_scenario(scenario, s, solver=solver, metrics_only=metrics_only, green=green)
 
 
 def simulate_scenario(

@@ -10,7 +10,6 @@ from typing import Annotated
 import typer
 
 from ..params.files import speed_values
-from ..params.parameters import ParameterError
 from .app import UserError, app, work_done
 from .case import case_from_options, flat_from_options
 from .options import (
@@ -187,23 +186,12 @@ def speed_grid(text: str, step: float | None) -> tuple[list[float], str]:
 
 def threshold_number(text: str, quantity: str) -> float:
     """``--threshold`` in the quantity's unit (kN, kN m, MPa, m/s^2: :data:`wheelflat.study.limit
-    .LIMIT_QUANTITIES`): a plain number is in it, one with a unit is converted from that unit's SI form with any
-    prefix (``'0.35 MN'``, ``'1.2e8 Pa'``); refused unless finite."""
-    from ..params.registry import parse_quantity
+    .LIMIT_QUANTITIES`), a plain number or one with its unit (:func:`wheelflat.cli.options.number`: ``'0.35
+    MN'``, ``'1.2e8 Pa'``); refused unless finite."""
     from ..study.limit import LIMIT_QUANTITIES
 
-    unit, factor = LIMIT_QUANTITIES[quantity]
-    si = {"kN": "N", "kN m": "N m", "MPa": "Pa", "m/s^2": "m/s^2"}[unit]
-    try:
-        value = float(text)
-    except ValueError:
-        try:
-            value = parse_quantity("--threshold", text, si) / factor
-        except (ParameterError, ValueError):
-            raise UserError(
-                f"--threshold = {text!r}: give a number [{unit}] or one with its unit ({unit}, or {si} with an SI "
-                "prefix)"
-            ) from None
+    unit = LIMIT_QUANTITIES[quantity][0]
+    value = float(number(text, "--threshold", unit) or 0.0)
     if not math.isfinite(value):
         raise UserError(f"--threshold = {text!r}: give a finite threshold [{unit}]")
-    return float(f"{value:.15g}")
+    return value

@@ -100,7 +100,8 @@ def one_speed(text: str) -> float:
 #: how a number option reads with its unit written: its unit on the command line, the SI unit whose SI prefixes
 #: it takes, and the factor from that SI unit to its own
 NUMBER_UNITS = {"mm": ("m", 1e3), "s": ("s", 1.0), "MN/m": ("N/m", 1e-6), "m": ("m", 1.0), "Hz": ("Hz", 1.0),
-                "km/h": ("m/s", 3.6)}  # fmt: skip
+                "km/h": ("m/s", 3.6), "kN": ("N", 1e-3), "kN m": ("N m", 1e-3), "MPa": ("Pa", 1e-6),
+                "m/s^2": ("m/s^2", 1.0)}  # fmt: skip
 
 
 def number(text: str | None, option: str, unit: str) -> float | None:

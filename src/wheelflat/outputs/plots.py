@@ -52,7 +52,6 @@ SHORT_NAMES = {
     "carbody_acceleration_max_first_impact_m_s2": "peak carbody acceleration, first impact",
     "carbody_acceleration_max_last_impact_m_s2": "peak carbody acceleration, last impact",
 }  # fmt: skip
-SI_OF_KEY = {"_N_m": "N m", "_m_s2": "m/s^2", "_rad_s2": "rad/s^2", "_km_h": "km/h", "_Pa": "Pa", "_N": "N", "_s": "s"}
 
 
 def display_unit(si: str) -> tuple[str, float]:
@@ -61,20 +60,10 @@ def display_unit(si: str) -> tuple[str, float]:
     return DISPLAY_UNITS.get(CF_UNITS.get(si, si), (si, 1.0))
 
 
-def quantity_label(key: str, si: str | None = None) -> str:
-    """A short axis label with its display unit for a metric key (``contact_force_max_N`` -> ``peak contact force
-    [kN]``); ``si``, the unit where the key does not carry it."""
-    if si is None:
-        si = next((u for suffix, u in SI_OF_KEY.items() if key.endswith(suffix)), "-")
-    name = SHORT_NAMES.get(key)
-    if name is None:
-        stem = key
-        for suffix in SI_OF_KEY:
-            if stem.endswith(suffix):
-                stem = stem[: -len(suffix)]
-                break
-        name = stem.replace("_", " ")
-    unit = display_unit(si)[0]
+def short_label(key: str, unit: str, fallback: str | None = None) -> str:
+    """A short axis label with its display unit: the quantity's short name (:data:`SHORT_NAMES`, by metric key;
+    else ``fallback``'s words, else the key's) and ``unit`` (``peak contact force [kN]``)."""
+    name = SHORT_NAMES.get(key, (fallback or key).replace("_", " "))
     return f"{name} [{unit}]" if unit else name
 
 

@@ -132,7 +132,7 @@ class Result:
             m |= dict.fromkeys(IMPACT_METRICS) | {"flat_passages": 0, "window_dependent": False}
         return {key: m[key] for key in METRICS}
 
-    @property
+    @functools.cached_property
     def has_flat(self) -> bool:
         """Whether the wheel has a flat of any depth; a run without one is of its rail's inputs only."""
         return self.scenario.has_flat

@@ -99,6 +99,8 @@ def _compile(loop: Any, call: tuple[Any, ...]) -> None:
     from .._util.notice import notice_if_slow
 
     signature = tuple(numba.typeof(a) for a in call)
+    if signature in loop.overloads:  # compiled in this process already: no timer thread for every march
+        return
     with notice_if_slow(COMPILE_MESSAGE):
         loop.compile(signature)
 

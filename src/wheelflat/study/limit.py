@@ -167,12 +167,12 @@ class SpeedLimit:
             fig, ax = plt.subplots(figsize=(7, 4.5))
         else:
             fig = ax.figure
-        from ..outputs.plots import quantity_label, wrapped_title
+        from ..outputs.plots import short_label, wrapped_title
 
         unit, factor = LIMIT_QUANTITIES[self.quantity]
         v = [c[0] for c in self.curve]
         q = [c[1] / factor for c in self.curve]
-        label = quantity_label(self.quantity)
+        label = short_label(self.quantity, unit)
         ax.plot(v, q, "o-", ms=3, label=label.split(" [")[0])
         ax.axhline(self.threshold, color="C3", ls="--", lw=1.0, label=f"threshold {self.threshold:g} {unit}")
         if self.reached and self.speed_limit_km_h is not None:  # no marker where the threshold is not reached

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ..outputs.plots import SHORT_NAMES, display_unit, pyplot, save_figure, wrapped_title
+from ..outputs.plots import display_unit, pyplot, save_figure, short_label, wrapped_title
 
 DEFAULT_STUDY_METRICS = ("contact_force_max", "dynamic_force_max", "carbody_acceleration_max", "contact_loss_longest")
 
@@ -27,9 +27,8 @@ def _metric_label(name: str, unit: str) -> str:
     """A study variable's short name with its display unit (``peak contact force [kN]``)."""
     from ..model.metrics import METRICS
 
-    key = next((k for k, m in METRICS.items() if m.variable == name), None)
-    short = SHORT_NAMES.get(key or "", name.replace("_", " "))
-    return f"{short} [{unit}]" if unit else short
+    key = next((k for k, m in METRICS.items() if m.variable == name), name)
+    return short_label(key, unit, fallback=name)
 
 
 def _axis_unit(ds: Any, dim: str) -> str:

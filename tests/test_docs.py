@@ -37,3 +37,17 @@ def test_docstring_examples_run():
         assert result.failed == 0, info.name
         attempted += result.attempted
     assert attempted > 0  # the examples were found, not skipped
+
+
+def test_the_readme_is_a_landing_page_that_starts_with_the_two_commands_and_points_to_the_site():
+    text = (ROOT / "README.md").read_text()
+    lines = text.splitlines()
+    assert len(lines) <= 150  # issue 30: the README as a landing page; the knowledge lives on the site
+    fence = lines.index("```bash")
+    install_run, install_test = lines[fence + 1], lines[fence + 2]
+    assert install_run == "python3 -m pip install . && wheelflat run"
+    assert install_test.startswith('python3 -m pip install ".[test]" && python3 -m pytest')
+    # the site's build command, as CI runs it
+    build = 'python3 -m pip install ".[docs]" && python3 -m sphinx -W --keep-going -b html docs docs/_build/html'
+    assert build in text
+    assert "-m sphinx -W --keep-going" in (ROOT / ".ci" / "run").read_text()

@@ -16,7 +16,7 @@ from wheelflat.model.scenario import Scenario
 from wheelflat.model.system import compile_system
 from wheelflat.params.registry import GROUPS, PARAMETERS, QUANTITIES, markdown_table, of_group
 
-DOCS = Path(__file__).resolve().parents[2] / "docs" / "parameters.md"
+DOCS = Path(__file__).resolve().parents[2] / "docs"
 # the objects each group's values are tried on: a preset or the defaults
 BASES = {
     "wagon": presets.wagon("esx-loaded"),
@@ -99,10 +99,11 @@ def test_speed_range_is_the_registry_s():
             Scenario.build(speed=f"{bad} m/s")
 
 
-def test_docs_table_is_the_registry_s():
-    # docs/parameters.md is generated (python -m wheelflat.params.registry > docs/parameters.md): a change of a unit,
-    # range or meaning that is not written there fails here
-    assert DOCS.read_text() == markdown_table()
+def test_the_site_s_parameter_table_is_made_from_the_registry_with_every_parameter():
+    # the site includes the table its build makes (docs/_ext/wheelflat_docs.py), so none is copied by hand
+    assert "_work/generated/parameters.md" in (DOCS / "reference" / "parameters.md").read_text()
+    rows = [line for line in markdown_table().splitlines() if line.startswith("| `")]
+    assert [row.split("`")[1] for row in rows] == list(QUANTITIES)
 
 
 def test_a_prefix_slip_is_named():
@@ -140,8 +141,10 @@ def test_an_input_kind_a_solver_does_not_evaluate_is_refused_not_dropped(solver,
     assert "\n" not in str(e.value)
 
 
-def test_docs_metrics_table_is_the_registry_s():
-    # docs/metrics.md is generated (python -m wheelflat.model.metrics > docs/metrics.md)
+def test_the_site_s_metrics_table_is_made_from_the_registry_with_every_metric():
+    from wheelflat.model.metrics import METRICS
     from wheelflat.model.metrics import markdown_table as metrics_table
 
-    assert (DOCS.parent / "metrics.md").read_text() == metrics_table()
+    assert "_work/generated/metrics.md" in (DOCS / "reference" / "metrics.md").read_text()
+    rows = [line for line in metrics_table().splitlines() if line.startswith("| `")]
+    assert [row.split("`")[1] for row in rows] == list(METRICS)

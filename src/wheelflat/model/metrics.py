@@ -198,15 +198,11 @@ STUDY_VARIABLES: dict[str, Metric] = {m.variable: m for m in METRICS.values() if
 
 
 def markdown_table() -> str:
-    """docs/metrics.md: every metric with its names, unit, kind and how it accumulates."""
+    """The metrics' table of the documentation's reference: every metric with its names, unit, kind and how it
+    accumulates (made from this registry at each build of the site)."""
     lines = [
-        "# Metrics",
-        "",
-        "Generated from `wheelflat.model.metrics` (`python -m wheelflat.model.metrics > docs/metrics.md`); a test "
-        "checks that",
-        "this file is what the registry says. The JSON key (`wheelflat run --json`, `Result.metrics`) carries the",
-        "unit in its name; the study variable is the key without it (the unit is in its attributes).",
-        "",
+        "The JSON key (`wheelflat run --json`, `Result.metrics`) carries the unit in its name; the study variable",
+        "is the key without it (the unit is in its attributes).",
         "",
         "For a wagon of several wheels each key is its wheels' values taken together as the column 'over wheels'",
         "says (the largest, the smallest, any, their sum, or the case's one value), and `wheels` (`run --json`,",
@@ -220,7 +216,7 @@ def markdown_table() -> str:
         over = OVER_WHEELS[m.accumulates] if m.key in WHEEL_METRICS else "-"
         lines.append(
             f"| `{m.key}` | {m.variable or '(an axis)'} | {m.unit} | {m.kind} | {m.accumulates} | {over} | "
-            f"{m.meaning} |"
+            f"{m.meaning.replace('|', chr(92) + '|')} |"
         )
     return "\n".join(lines) + "\n"
 
@@ -266,7 +262,7 @@ class Accumulator:
     def add(self, xi: float, Q: float, ac: float, stuck: bool, broke: int, event_acc: float) -> None:
         """One step: revolution xi [rev], contact force Q [N], carbody acceleration ac [m/s^2] at the end of
         the step, whether every suspension element is locked, how many broke loose in the step, and the largest
-        |carbody acceleration| at a stick/slip event inside the step [m/s^2] (0 if none)."""
+        absolute carbody acceleration at a stick/slip event inside the step [m/s^2] (0 if none)."""
         acc = max(abs(ac), event_acc)
         j = self.passages.impact(xi)
         if j != self.impact:
@@ -397,5 +393,5 @@ def wagon_metrics(wheels: list[dict[str, Any]], extra: list[float]) -> dict[str,
     return out
 
 
-if __name__ == "__main__":  # python -m wheelflat.model.metrics > docs/metrics.md
+if __name__ == "__main__":  # the site makes it at each build (docs/_ext/wheelflat_docs.py)
     print(markdown_table(), end="")

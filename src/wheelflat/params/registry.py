@@ -2,8 +2,8 @@
 
 The parameter dataclasses (:mod:`wheelflat.params.parameters`) validate their fields against :data:`QUANTITIES`; every
 place that names a parameter (``--set`` and TOML files, the dataset units of a study, ``wheelflat
-presets``, the unit-tagged values ``"1120 MN/m"``, docs/parameters.md) reads it from here. Imports nothing
-heavy and nothing of wheelflat but its errors.
+presets``, the unit-tagged values ``"1120 MN/m"``, the documentation's parameter table) reads it from here.
+Imports nothing heavy and nothing of wheelflat but its errors.
 """
 
 from __future__ import annotations
@@ -415,15 +415,12 @@ def lookup(name: str) -> Parameter:
 
 
 def markdown_table() -> str:
-    """docs/parameters.md: every parameter with its symbol, unit, plausible range and meaning."""
+    """The parameters' table of the documentation's reference: every parameter with its symbol, unit, plausible
+    range and meaning (made from this registry at each build of the site)."""
     lines = [
-        "# Parameters",
-        "",
-        "Generated from `wheelflat.params.registry` (`python -m wheelflat.params.registry > docs/parameters.md`); a "
-        "test checks",
-        "that this file is what the registry says. Values are SI; `--set GROUP.NAME=VALUE` takes the field or",
-        "its symbol for the groups wagon, track and contact, with an optional unit (`wagon.Mc='8 t'`). A value",
-        "outside the plausible range is refused in one line naming it.",
+        "Values are SI; `--set GROUP.NAME=VALUE` takes the field or its symbol for the groups wagon, track and",
+        "contact, with an optional unit (`wagon.Mc='8 t'`). A value outside the plausible range is refused in one",
+        "line naming it (`--allow-implausible` runs one that could physically be, with a warning).",
         "",
         "| name | symbol | unit | plausible range | meaning |",
         "|---|---|---|---|---|",
@@ -484,5 +481,5 @@ def parse_quantity(name: str, value: object, unit: str) -> float:
     return float(f"{out:.15g}") if math.isfinite(out) else out  # 1120 * 1e6 without binary noise
 
 
-if __name__ == "__main__":  # python -m wheelflat.params.registry > docs/parameters.md
+if __name__ == "__main__":  # the site makes it at each build (docs/_ext/wheelflat_docs.py)
     print(markdown_table(), end="")

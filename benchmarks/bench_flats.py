@@ -7,8 +7,9 @@ new flat, whose depth the chord sets, the rounded flat it wears into when it kee
 100 mm, and a measured profile of 3600 samples with two defects) fed raw and as the wheel centre's path: the
 peak contact force at three speeds, and, as ratios to the paper's flat in closed form (measured in the same
 process, best of 5), the time to compile a case (where a sampled path is built) and to run its march
-(metrics only, kernels cached and loops compiled first). With --figure, the README's figure: peak force
-against speed for the new, rounded and paper flats.
+(metrics only, kernels cached and loops compiled first). With --figure, a figure of the peak force
+against speed for the new, rounded and paper flats (the README's own is made by `wheelflat sweep` and `plot`, as
+the README says).
 """
 
 from __future__ import annotations
@@ -64,7 +65,7 @@ def best(fn, rounds: int = 5) -> float:
 
 
 def figure(path: str) -> None:
-    """Peak contact force against speed for the new, rounded and paper flats (the README's figure)."""
+    """Peak contact force against speed for the new, rounded and paper flats."""
     from wheelflat.outputs.plots import pyplot, save_figure
 
     speeds = np.arange(20.0, 121.0, 10.0)

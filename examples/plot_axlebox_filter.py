@@ -20,7 +20,7 @@ peak = t[res.series["Q"].argmax()]
 fig, ax = plt.subplots(figsize=(7, 3.8), layout="constrained")
 for cutoff in (500.0, 1000.0, 2000.0, 5000.0):
     ts, a = sensors.axlebox_acceleration(res, cutoff_hz=cutoff)
-    window = (ts > peak - 0.005) & (ts < peak + 0.015)
+    window = (ts > peak - 0.003) & (ts < peak + 0.006)
     ax.plot((ts[window] - peak) * 1e3, a[0, window], lw=1,
             label=f"{cutoff:g} Hz: peak {abs(a[0]).max():.0f} m/s$^2$")  # fmt: skip
 ax.set(xlabel="time from the peak contact force [ms]", ylabel="axlebox acceleration [m/s$^2$], down positive")

@@ -3,7 +3,7 @@ Where the flat lands on a wayside detector
 ==========================================
 
 A wheel-impact-load detector reads only what lands between its gauges: four instrumented cribs a sleeper spacing
-apart span some 2 m of track, less than the 2.9 m circumference of the wheel, and each crib reads a wheel only
+apart span some 2 m of track, less than the 3.14 m circumference of the wheel, and each crib reads a wheel only
 while it is between the crib's two gauges. Whether the detector sees the impact depends on where the flat meets
 the rail. One run (a new 60 mm flat, 80 km/h) is read by detectors placed at every position
 along the track: the reading swings between the contact force's peak, filtered, and little more than the static

@@ -11,10 +11,10 @@ agree. ``trajectory`` (the centre's drop) is the default input of every shape bu
 import matplotlib.pyplot as plt
 import numpy as np
 
-from wheelflat import Flat, NewFlat, RoundedFlat
+from wheelflat import Flat, NewFlat, RoundedFlat, presets
 from wheelflat.inputs.wheel_profile import flat_profile_of
 
-R = 0.46  # the Esx wheel's radius [m]
+R = presets.wagon("esx-loaded").wheel_radius  # the Esx wheel's radius, 0.5 m
 flats = {
     "paper's 1 - cos, 60 x 0.2 mm": Flat(depth=0.2e-3, length=0.06),
     "new 60 mm chord (0.90 mm deep)": NewFlat(length=0.06),

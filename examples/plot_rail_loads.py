@@ -29,7 +29,7 @@ ax.axhline(static["rail_foot_stress_max_Pa"] / 1e6, color="C0", ls=":", label="r
 ax.set(xlabel="running speed [km/h]", ylabel="peak rail-foot stress [MPa]")
 right = ax.twinx()
 right.plot(speeds, seat, "s-", color="C1", label="rail-seat load, new 60 mm flat")
-right.axhline(static["rail_seat_load_max_N"] / 1e3, color="C1", ls=":", label="rail-seat load, no flat")
+right.axhline(static["rail_seat_load_max_N"] / 1e3, color="C1", ls="-.", label="rail-seat load, no flat")
 right.set_ylabel("peak rail-seat load [kN]")
 lines = ax.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
 ax.legend(lines, [h.get_label() for h in lines], fontsize=8, loc="upper left")

@@ -3,10 +3,12 @@ The two-axle wagon: the carbody against speed
 =============================================
 
 The whole two-axle wagon (one side: the carbody part in bounce and pitch over two wheels 5.40 m apart) with a
-0.4 mm deep paper's flat on the leading wheel, loaded and empty. The loaded wagon's suspension stays locked at
-low speed and the carbody rides stiffly; once the friction slips, the carbody's acceleration levels off near
-mu g. The empty wagon's light carbody slips at every speed. The trailing wheel's peak stays close to its static
-load.
+0.4 mm deep paper's flat on the leading wheel, loaded and empty. At 20 km/h the loaded wagon's suspension stays
+locked and the carbody feels less; from 40 km/h the leading suspension slips at each impact and the carbody's
+largest acceleration levels off near mu_c g (3.3 m/s^2): the friction limits what the load feels, not the
+contact force. The empty wagon's suspension slips at every speed. The trailing wheel, whose suspension stays
+locked, feels the impact through the carbody's pitch and the rail: its peak rises a few per cent above its
+static load on the loaded wagon, up to some 18 % on the empty one.
 """
 
 import matplotlib.pyplot as plt

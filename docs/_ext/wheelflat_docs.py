@@ -12,8 +12,13 @@
 
 Generated pages
     At every build ``docs/_work/generated/`` gets the tables of parameters, metrics and presets, made from
-    ``wheelflat.params.registry``, ``wheelflat.model.metrics`` and ``wheelflat.params.presets``: the reference
-    pages include them, so they cannot drift from the code.
+    ``wheelflat.params.registry``, ``wheelflat.model.metrics`` and ``wheelflat.params.presets``, the command line's
+    reference, made from its parser, and the list of tests by kind of evidence, made from ``tests/``: the pages
+    include them, so they cannot drift from the code.
+
+The docstrings' entries
+    wheelflat's numpydoc sections write ``name : what it is [unit]`` (the types are in the signatures);
+    :func:`descriptions_not_types` hands them to numpydoc as descriptions.
 """
 
 from __future__ import annotations

@@ -34,6 +34,8 @@ def test_summary_is_the_table_and_its_prose_is_computed(evidence):
     table = text.split("## Where we differ and why")[0]
     rows = [line for line in table.splitlines() if line.startswith("| ") and not line.startswith("| paper's")]
     assert len(rows) == len(CLAIMS)
+    for row in rows:  # five cells each: a '|' in a cell's text (max |elastic|) is escaped, not a cell's end
+        assert len(re.split(r"(?<!\\)\|", row)) == 7, row
     for claim, row in zip(CLAIMS, rows, strict=True):
         assert row.startswith(f"| {claim.title} | {claim.paper} | ")
         assert f"| {verdict(claim, evidence)} ({claim.rule}) |" in row

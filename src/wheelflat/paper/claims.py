@@ -457,6 +457,11 @@ def trajectory_section(ev: Evidence) -> list[str]:
     return rows
 
 
+def table_cell(text: str) -> str:
+    """A Markdown table's cell: a ``|`` of the text (``max |elastic|``) escaped, so that it does not end the cell."""
+    return text.replace("|", "\\|")
+
+
 def summary(ev: Evidence) -> str:
     """summary.md: the claims table, then where we differ and why."""
     s, solver = ev.settings, ev.solver
@@ -483,7 +488,8 @@ def summary(ev: Evidence) -> str:
         "|---|---|---|---|---|",
     ]
     for c in CLAIMS:
-        lines.append(f"| {c.title} | {c.paper} | {c.ours(ev)} | {verdict(c, ev)} ({c.rule}) | {c.note(ev)} |")
+        cells = (c.title, c.paper, c.ours(ev), f"{verdict(c, ev)} ({c.rule})", c.note(ev))
+        lines.append("| " + " | ".join(table_cell(cell) for cell in cells) + " |")
     lines += ["", "## Where we differ and why", "", *differences(ev), ""]
     lines += ["## The paper's flats through the wheel-centre path", "", *trajectory_section(ev), ""]
     lines += ["Files: fig4-fig8 .png with the data behind each in .csv; reproduce.json holds the settings.", ""]

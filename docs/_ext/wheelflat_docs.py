@@ -159,6 +159,9 @@ def presets_table() -> str:
             for key, value in obj.to_dict().items():
                 if key in ("name", "source"):
                     continue
+                if isinstance(value, str):  # a law or a beam theory: a choice, not a number
+                    lines.append(f"| `{group}.{key}` | | {value} | | the choice of {key.replace('_', ' ')} |")
+                    continue
                 p = PARAMETERS[f"{group}.{key}"]
                 lines.append(f"| `{group}.{key}` | {p.alias} | {value:g} | {p.unit} | {p.meaning} |")
             lines.append("")

@@ -51,6 +51,17 @@ def base_of(group: str, field: str):
                                           rail_inertia=w * 0.05)  # fmt: skip
 
         return base
+    if group == "track" and field == "rail_area":
+        # a Timoshenko rail of unknown profile whose I keeps its radius of gyration at 60 mm for the area tried
+        def rail(value: float):
+            a = min(max(value, 2e-3), 1.5e-2)  # the range's nearest end
+            return presets.track("ballasted-concrete-timoshenko").replace(
+                rail_section_modulus_head=None, rail_section_modulus_foot=None, rail_area=a, rail_inertia=a * 0.06**2
+            )
+
+        return rail
+    if group == "track" and field in ("rail_shear_modulus", "rail_shear_coefficient"):
+        return presets.track("ballasted-concrete-timoshenko")
     if group == "rail":
         return next(b for b in RAIL if field in {f.name for f in dataclasses.fields(b)})
     return BASES[group]
@@ -61,7 +72,9 @@ def test_every_numeric_field_of_every_parameter_class_is_registered_and_nothing_
         numeric = set()
         for b in RAIL if group == "rail" else (base,):
             numeric |= {
-                f.name for f in dataclasses.fields(b) if f.name not in ("name", "source", "law", "input", "suspension")
+                f.name
+                for f in dataclasses.fields(b)
+                if f.name not in ("name", "source", "law", "input", "suspension", "rail_beam")
             }
         assert set(of_group(group)) == numeric, group
     assert set(QUANTITIES) - {f"{g}.{f}" for g in BASES for f in of_group(g)} == {"case.speed"}

@@ -88,7 +88,7 @@ def case_from_options(
     spec: Path | None, sets: list[str] | None, *, wagon: str | None, track: str | None, contact: str | None,
     speed_kmh: float, flats: Callable[[float], list[AnyFlat]], revolutions: float | None, dt: float | None = None,
     contact_stiffness_mn_m: float | None = None, suspension: str | None = None, rail: tuple[Any, ...] = (),
-    flat_wheel: int = 1,
+    flat_wheel: int = 1, rail_beam: str | None = None,
 ) -> tuple[Scenario, SolverSettings]:  # fmt: skip
     """The scenario and solver settings of a command's options: the parameter file ``spec`` and the ``--set``
     values ``sets`` over the presets, the presets ``wagon`` and ``track`` named on the command line over the
@@ -115,6 +115,8 @@ def case_from_options(
             params.presets[group] = preset
     if suspension is not None:
         params.changes["wagon"]["suspension"] = suspension
+    if rail_beam is not None:  # the command line wins over the file's [track] rail_beam
+        params.changes["track"]["rail_beam"] = rail_beam
     wagon_ = params.wagon()
     made = flats(wagon_.wheel_radius)
     case = Scenario(wagon_, params.track(), params.contact(law), made[0], running_speed(None, speed_kmh),

@@ -17,6 +17,7 @@ from .options import (
     ContactOption,
     FlatDepthOption,
     FlatLengthOption,
+    RailBeamOption,
     RevolutionsOption,
     SetOption,
     SpecOption,
@@ -64,6 +65,7 @@ def limit(
     ] = "0.5",
     wagon: WagonOption = None,
     track: TrackOption = None,
+    rail_beam: RailBeamOption = None,
     flat_depth: FlatDepthOption = None,
     flat_length: FlatLengthOption = None,
     flat_shape: Annotated[str, typer.Option(help="cosine (the paper's), new or rounded.")] = "cosine",
@@ -128,7 +130,7 @@ def limit(
         spec, set_, wagon=wagon, track=track, contact=contact, speed_kmh=v_min,
         flats=lambda radius: [flat_from_options(flat_shape, number(flat_depth, "--flat-depth", "mm"),
                                                 number(flat_length, "--flat-length", "mm"), None, radius)],
-        revolutions=revolutions,
+        revolutions=revolutions, rail_beam=rail_beam,
     )  # fmt: skip
     grid = [v / 3.6 for v in speeds]
     factor = LIMIT_QUANTITIES[key][1]

@@ -56,6 +56,13 @@ ContactOption = Annotated[
         help="Contact law: hertz (Q = CH delta^1.5) or linear (the paper's linearised spring, Eq. 8) [default: hertz]."
     ),
 ]
+RailBeamOption = Annotated[
+    str | None,
+    typer.Option(
+        help="The rail's beam: euler-bernoulli (the paper's) or timoshenko (shear and rotary inertia, which matter "
+        "above some 500 Hz; the seed track's UIC 60 rail takes its section) [default: the track preset's]."
+    ),
+]
 SuspensionOption = Annotated[
     str | None,
     typer.Option(

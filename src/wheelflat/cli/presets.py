@@ -20,6 +20,9 @@ def list_presets() -> None:
             for key, value in obj.to_dict().items():
                 if key in ("name", "source"):
                     continue
+                if isinstance(value, str):  # a law or a beam theory: a choice, not a number
+                    print(f"      {key} = {value}")
+                    continue
                 p = PARAMETERS[f"{group}.{key}"]
                 unit = "" if p.unit == "-" else f" {p.unit}"
                 print(f"      {key} ({p.alias}) = {value:g}{unit}".ljust(52) + f"  {p.meaning}")

@@ -18,6 +18,7 @@ from .options import (
     DtOption,
     FlatDepthOption,
     FlatLengthOption,
+    RailBeamOption,
     RevolutionsOption,
     SetOption,
     SolverOption,
@@ -58,6 +59,7 @@ def run(
     ctx: typer.Context,
     wagon: WagonOption = None,
     track: TrackOption = None,
+    rail_beam: RailBeamOption = None,
     speed: Annotated[str, typer.Option(help="Running speed [km/h], or with its unit: '120 km/h', '33.3 m/s'.")] = "120",
     flat_depth: FlatDepthOption = None,
     flat_length: FlatLengthOption = None,
@@ -263,7 +265,7 @@ def run(
         spec, set_, wagon=wagon, track=track, contact=contact, speed_kmh=one_speed(speed), flats=flats,
         revolutions=revolutions, dt=number(dt, "--dt", "s"),
         contact_stiffness_mn_m=number(contact_stiffness, "--contact-stiffness", "MN/m"), suspension=suspension,
-        rail=rail, flat_wheel=flat_wheel,
+        rail=rail, flat_wheel=flat_wheel, rail_beam=rail_beam,
     )  # fmt: skip
     from ..outputs.instruments import check_instruments
 

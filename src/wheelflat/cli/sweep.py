@@ -12,6 +12,7 @@ from .app import PROGRAM_START_METHOD, Interrupted, UserError, app, as_program, 
 from .options import (
     AllowImplausibleOption,
     DtOption,
+    RailBeamOption,
     RevolutionsOption,
     SuspensionOption,
     TrackOption,
@@ -63,6 +64,7 @@ def sweep(
     ] = None,
     suspension: SuspensionOption = None,
     track: TrackOption = None,
+    rail_beam: RailBeamOption = None,
     revolutions: RevolutionsOption = None,
     dt: DtOption = None,
     workers: Annotated[int | None, typer.Option(help="Local worker processes (default: CPU count).")] = None,
@@ -152,9 +154,8 @@ def sweep(
         settings["dt"] = number(dt, "--dt", "s")
     options = {"wagon": wagon, "speed": speed, "flat_depth": flat_depth, "flat_length": flat_length,
                "flat_shape": flat_shape, "flat_input": flat_input, "contact": contact, "flat": flats}  # fmt: skip
-    study = build_spec(
-        spec_file=spec, options=options, sets=set_, track=track, settings=settings, suspension=suspension
-    )
+    study = build_spec(spec_file=spec, options=options, sets=set_, track=track, settings=settings,
+                       suspension=suspension, rail_beam=rail_beam)  # fmt: skip
     try:
         report = run_sweep(
             study, out, workers=workers, scheduler=scheduler, batch_size=batch_size, csv=csv, force=force,

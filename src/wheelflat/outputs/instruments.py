@@ -127,6 +127,10 @@ def check_instruments(
     for cutoff, key in ((axlebox_cutoff, "axlebox_cutoff"), (rail_cutoff, "rail_cutoff"), (wild_cutoff, "wild_cutoff")):
         if cutoff is not None:
             check_filter(settings.dt, cutoff, 4, rate_hz, name[key], name["rate_hz"])
+    if rail_cutoff is not None:
+        from ..track.continuous import check_rail_acceleration
+
+        check_rail_acceleration(case.track)
     if at is not None:
         check_points(at, case, settings, name["at"])
     if wild is not None:

@@ -111,16 +111,17 @@ def offset_table(
     block = 100
     with threadpool_limits(limits=1, user_api="blas"):
         wk, phi, y0 = quadrature_propagator(track, speed, dt, k, w * factor, integrand)
-        ramp = np.empty((k.size, block, 6), dtype=complex)  # each wavenumber's R row of phi^j, weighted
-        row = np.zeros((k.size, 1, 6), dtype=complex)
-        row[:, 0, 5] = 1.0
+        states = phi.shape[-1]  # R the last (track.continuous.degrees_of_freedom)
+        ramp = np.empty((k.size, block, states), dtype=complex)  # each wavenumber's R row of phi^j, weighted
+        row = np.zeros((k.size, 1, states), dtype=complex)
+        row[:, 0, states - 1] = 1.0
         for j in range(block):
             ramp[:, j] = wk[:, None] * row[:, 0]
             row = row @ phi
         jump = np.linalg.matrix_power(phi, block)
         n_blocks = -(-(n + 2) // block)
         R = np.empty((n_blocks * block, d.size))
-        y = y0  # (k, 6, 1)
+        y = y0  # (k, states, 1)
         # the real part of sum_k c_k e^(i k d) at the grid's distances is an inverse real FFT of the c_k, those
         # past half the FFT's length folded onto their mirror image as conjugates (e^(i k d) = e^(-i (N - k) d)
         # at the grid's points), the first and the middle one doubled (the inverse real FFT counts them once)

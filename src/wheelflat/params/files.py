@@ -38,7 +38,7 @@ from .registry import PARAMETERS, lookup, parse_quantity
 #: tables of a parameter file and the keys each takes besides the group's parameters
 TABLE_KEYS: dict[str, set[str]] = {
     "wagon": {"preset", "name", "source", "suspension"},
-    "track": {"preset", "name", "source"},
+    "track": {"preset", "name", "source", "rail_beam"},
     "contact": {"law"},
     "solver": {f.name for f in fields(SolverSettings)},
 }
@@ -103,6 +103,8 @@ class Parameters:
     def _build(self, group: str, preset: str) -> Wagon | Track:
         base: Wagon | Track = presets.wagon(preset) if group == "wagon" else presets.track(preset)
         ch = dict(self.changes[group])
+        if "rail_beam" in ch:  # the beam first: to Timoshenko, the seed track's UIC 60 rail takes its section
+            base = presets.with_rail_beam(base, ch.pop("rail_beam"))  # type: ignore[arg-type]
         params = {k: v for k, v in ch.items() if k not in ("name", "source")}
         if params and "name" not in ch:
             ch["name"] = f"{base.name} (changed: {', '.join(sorted(params))})"
@@ -146,7 +148,10 @@ def parse_tables(doc: dict[str, Any], source: str, allow: frozenset[str] | set[s
                 out.presets[key] = str(v)
             elif k == "law" and key == "contact":
                 out.law = str(v)
-            elif (k in ("name", "source") and key in ("wagon", "track")) or (k == "suspension" and key == "wagon"):
+            elif (k in ("name", "source") and key in ("wagon", "track")) or (k, key) in (
+                ("suspension", "wagon"),
+                ("rail_beam", "track"),
+            ):
                 out.changes[key][k] = str(v)
             else:
                 try:

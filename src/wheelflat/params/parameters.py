@@ -231,6 +231,12 @@ class Track(Params):
         the bending stress at the head is -M / W_head and at the foot M / W_foot (tension positive, a sagging
         moment M stretches the foot). Only the stresses depend on them; None (both) where the profile is not
         known, and then the track has no stresses
+    rail_beam : the rail's beam theory: ``"euler-bernoulli"`` (the paper's, the default) or ``"timoshenko"``
+        (shear deformation and rotary inertia, which matter above some 500 Hz: :mod:`wheelflat.track.continuous`)
+    rail_area : A, the rail's cross-section [m^2]; the Timoshenko rail's rotary inertia per metre is m I / A
+    rail_shear_modulus : G of the rail steel [Pa]
+    rail_shear_coefficient : kappa, the section's shear coefficient [-]: the shear stiffness is kappa G A. The
+        three are the Timoshenko rail's, and None (all) for the Euler-Bernoulli rail, which does not use them
     """
 
     rail_modulus: float
@@ -246,6 +252,10 @@ class Track(Params):
     source: str = ""
     rail_section_modulus_head: float | None = None
     rail_section_modulus_foot: float | None = None
+    rail_beam: str = "euler-bernoulli"
+    rail_area: float | None = None
+    rail_shear_modulus: float | None = None
+    rail_shear_coefficient: float | None = None
 
     _group: ClassVar[str] = "track"
 
@@ -253,14 +263,38 @@ class Track(Params):
         self._check_fields()
         self._store_checked()
         _check_section_moduli(self)
+        _check_rail_beam(self)
 
     def to_dict(self) -> dict[str, Any]:
-        """The fields as a plain dict; without the section moduli where they are not given (so that such a
-        track's canonical form, and the keys of its stored cases, stay what they were)."""
+        """The fields as a plain dict; without the section moduli where they are not given, and without the beam
+        theory and the Timoshenko rail's section where the rail is Euler-Bernoulli's (so that such a track's
+        canonical form, and the keys of its stored cases and kernels, stay what they were)."""
         d = super().to_dict()
         if self.rail_section_modulus_head is None:
             del d["rail_section_modulus_head"], d["rail_section_modulus_foot"]
+        if self.rail_beam == "euler-bernoulli":
+            for key in ("rail_beam", *TIMOSHENKO_SECTION):
+                del d[key]
         return d
+
+    @property
+    def is_timoshenko(self) -> bool:
+        """Whether the rail is a Timoshenko beam (shear deformation and rotary inertia)."""
+        return self.rail_beam == "timoshenko"
+
+    @property
+    def shear_stiffness(self) -> float:
+        """kappa G A of the Timoshenko rail [N]; infinite for the Euler-Bernoulli rail."""
+        if not self.is_timoshenko:
+            return math.inf
+        return self.rail_shear_coefficient * self.rail_shear_modulus * self.rail_area  # type: ignore[operator]
+
+    @property
+    def rotary_inertia(self) -> float:
+        """rho I = m I / A, the Timoshenko rail's rotary inertia per metre [kg m]; 0 for the Euler-Bernoulli rail."""
+        if not self.is_timoshenko:
+            return 0.0
+        return self.rail_mass * self.rail_inertia / self.rail_area  # type: ignore[operator]
 
     @property
     def has_stresses(self) -> bool:
@@ -286,6 +320,49 @@ class Track(Params):
 #: the track's fields its dynamics do not depend on: labels, and what only scales a reading (the sleeper
 #: spacing the rail-seat load, the section moduli the stresses)
 TRACK_STATICS = ("name", "source", "sleeper_spacing", "rail_section_modulus_head", "rail_section_modulus_foot")
+
+#: the rail's beam theories (:attr:`Track.rail_beam`)
+RAIL_BEAMS = ("euler-bernoulli", "timoshenko")
+#: the Timoshenko rail's section data (:class:`Track`), given together and only for it
+TIMOSHENKO_SECTION = ("rail_area", "rail_shear_modulus", "rail_shear_coefficient")
+
+
+def _check_rail_beam(t: Track) -> None:
+    """Refuse an unknown beam theory, a Timoshenko rail without its section data, data the Euler-Bernoulli rail
+    would not use, and a section whose radius of gyration does not fit a rail."""
+    if t.rail_beam not in RAIL_BEAMS:
+        raise ParameterError(
+            f"track.rail_beam = {t.rail_beam!r} is not one of 'euler-bernoulli' (the paper's rail) or 'timoshenko' "
+            "(shear deformation and rotary inertia)"
+        )
+    given = [name for name in TIMOSHENKO_SECTION if getattr(t, name) is not None]
+    if t.rail_beam == "euler-bernoulli" and given:
+        raise ParameterError(
+            f"track.{given[0]} is set but the rail is Euler-Bernoulli's, which does not use it: choose the "
+            "Timoshenko rail (track.rail_beam = 'timoshenko', CLI --rail-beam timoshenko) or drop it"
+        )
+    if t.rail_beam == "timoshenko":
+        missing = [name for name in TIMOSHENKO_SECTION if getattr(t, name) is None]
+        if missing:
+            raise ParameterError(
+                f"track.rail_beam = 'timoshenko' needs {', '.join('track.' + m for m in missing)}: the rail's "
+                "area [m^2], shear modulus [Pa] and shear coefficient [-] (UIC 60: 76.70e-4 m^2, 81e9 Pa, 0.4)"
+            )
+        gyration = math.sqrt(t.rail_inertia / t.rail_area)  # type: ignore[operator]
+        if not RAIL_GYRATION[0] <= gyration <= RAIL_GYRATION[1]:
+            message = (
+                f"track.rail_area = {t.rail_area:g} m^2 with track.rail_inertia = {t.rail_inertia:g} m^4 gives a "
+                f"radius of gyration sqrt(I / A) = {gyration * 1e3:.0f} mm; rails have "
+                f"{RAIL_GYRATION[0] * 1e3:.0f} to {RAIL_GYRATION[1] * 1e3:.0f} mm (UIC 60: 63 mm): set the area of "
+                "the rail whose I it is"
+            )
+            if not take_implausible("track.rail_area", message):
+                raise ParameterError(message + " (--allow-implausible runs it as a research case)")
+
+
+#: the radii of gyration sqrt(I / A) of rails about their horizontal axis [m]: from light rails (30E1, about 40
+#: mm) to heavy ones (UIC 60: 63 mm; 136RE: about 70 mm), with a margin
+RAIL_GYRATION = (0.03, 0.1)
 
 #: the rail heights that a rail's section moduli may imply, I / W_head + I / W_foot [m]: from light rails
 #: (30E1, 108 mm) to the heaviest and to grooved tram rails (about 190 mm), with a margin

@@ -89,8 +89,10 @@ class CaseBuilder:
         for group, ch in changes.items():
             if group == "contact":
                 groups[group] = self._one(Contact(law=case["contact"], **ch))
-            else:
-                groups[group] = self._one(groups[group].replace(**ch))
+                continue
+            if "rail_beam" in ch:  # the beam first (the seed track's UIC 60 rail takes its Timoshenko section)
+                groups[group] = presets.with_rail_beam(groups[group], ch.pop("rail_beam"))
+            groups[group] = self._one(groups[group].replace(**ch) if ch else groups[group])
         flat = self._one(swept_flat(case, groups["wagon"].wheel_radius))
         return groups["wagon"], groups["track"], groups["contact"], flat, case["speed"] / 3.6
 

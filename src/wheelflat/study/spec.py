@@ -15,7 +15,14 @@ from typing import Any
 
 from ..params import presets
 from ..params.files import Parameters, parse_tables, range_values, read_toml, speed_values
-from ..params.parameters import DEFAULT_CONTACT_LAW, SUSPENSION_LAWS, Contact, ParameterError, SolverSettings
+from ..params.parameters import (
+    DEFAULT_CONTACT_LAW,
+    RAIL_BEAMS,
+    SUSPENSION_LAWS,
+    Contact,
+    ParameterError,
+    SolverSettings,
+)
 from ..params.registry import lookup, parse_quantity
 
 #: basic axes: name -> (long name, unit)
@@ -234,6 +241,9 @@ class SweepSpec:
             if name == "wagon.suspension":
                 if value not in SUSPENSION_LAWS:
                     raise ParameterError(f"wagon.suspension = {value!r} is not one of {', '.join(SUSPENSION_LAWS)}")
+            elif name == "track.rail_beam":
+                if value not in RAIL_BEAMS:
+                    raise ParameterError(f"track.rail_beam = {value!r} is not one of {', '.join(RAIL_BEAMS)}")
             elif fld not in ("name", "source"):
                 canonical_parameter(name)
 
@@ -271,6 +281,7 @@ def build_spec(
     track: str | None = None,
     settings: dict[str, Any] | None = None,
     suspension: str | None = None,
+    rail_beam: str | None = None,
 ) -> SweepSpec:
     """Combine a TOML sweep file with command-line options (options win).
 
@@ -280,6 +291,7 @@ def build_spec(
     the wrong place, or in none, is an error naming it and where it belongs. ``suspension`` (the friction
     element's law for every case, as ``[wagon] suspension``) is fixed, not an axis: the link law needs its
     series stiffness, which the paper's rigid element refuses, so the two laws are studied separately.
+    ``rail_beam`` (the rail's beam theory, as ``[track] rail_beam``) is fixed likewise.
     """
     doc = read_toml(spec_file) if spec_file is not None else {}
     source = f"--spec {spec_file}"
@@ -341,6 +353,8 @@ def build_spec(
     fixed = {f"{g}.{k}": v for g, ch in base.changes.items() for k, v in ch.items()}
     if suspension is not None:  # the command line wins over the file's [wagon] suspension
         fixed["wagon.suspension"] = suspension
+    if rail_beam is not None:  # and over its [track] rail_beam
+        fixed["track.rail_beam"] = rail_beam
     if "contact.stiffness" in axes or "contact.stiffness" in fixed:
         law_given = options.get("contact") is not None or "contact" in sweep or base.law is not None
         if not law_given:  # kH is the linear law's: a study that sets it and names no law is of the linear law

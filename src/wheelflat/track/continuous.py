@@ -23,6 +23,17 @@ Two independent routes to the response at the moving contact point are implement
   weights for a piecewise-linear force follow from second differences of R. This treats the
   ``sqrt(t)`` start of ``g`` exactly, which point samples of ``g`` would not.
 
+The Timoshenko rail (``track.rail_beam = "timoshenko"``) adds the rail's shear deformation and rotary inertia:
+with the rotation psi of its sections, shear stiffness ``kGA`` (kappa G A) and rotary inertia ``rI`` (rho I),
+
+    m w_tt - kGA (w'' - psi') + (pad) = F(t) delta(x1 - V t),     rI psi_tt - EI psi'' - kGA (w' - psi) = 0,
+
+so that a travelling wave sees ``EI k^4`` replaced by ``kGA k^2 C / B``, ``C = EI k^2 - rI omega^2``,
+``B = C + kGA`` (Timoshenko, Phil. Mag. 41 (1921) 744-746; for a rail on its foundation, Grassie, Gregory,
+Harrison & Johnson, J. Mech. Eng. Sci. 24 (1982) 77-90). Its receptance is again a sum of residues of a
+polynomial of degree 6 (the numerator carries B); each wavenumber's time response is a 3-DOF oscillator (rail
+displacement, section rotation, sleeper). As kGA grows and rI vanishes it is the Euler-Bernoulli rail.
+
 References
 ----------
 Paper: "Dynamic behaviour of a freight wagon with wheel flat when running on the track" (seed paper).
@@ -57,7 +68,21 @@ def dynamic_stiffness(track: Track, k: FloatArray | float, omega: FloatArray | c
     omega = np.asarray(omega, dtype=complex)
     kp = track.pad_stiffness + 1j * omega * track.pad_damping
     ks = track.ballast_stiffness + 1j * omega * track.ballast_damping - track.sleeper_mass * omega**2
-    return np.asarray(track.bending_stiffness * k**4 - track.rail_mass * omega**2 + kp * ks / (kp + ks))
+    return np.asarray(rail_stiffness(track, k, omega) - track.rail_mass * omega**2 + kp * ks / (kp + ks))
+
+
+def rail_stiffness(track: Track, k: FloatArray | float, omega: FloatArray | complex) -> NDArray[np.complex128]:
+    """The free rail's stiffness per unit length for a wave exp(i(k x + omega t)) [N/m^2], its mass's inertia
+    apart: ``EI k^4`` (Euler-Bernoulli) or ``kGA k^2 C / B`` with ``C = EI k^2 - rI omega^2``, ``B = C + kGA``
+    (Timoshenko; module docstring)."""
+    k = np.asarray(k, dtype=float)
+    omega = np.asarray(omega, dtype=complex)
+    EI = track.bending_stiffness
+    if not track.is_timoshenko:
+        return np.asarray(EI * k**4 + 0j * omega)
+    kga = track.shear_stiffness
+    c = EI * k**2 - track.rotary_inertia * omega**2
+    return np.asarray(kga * k**2 * c / (c + kga))
 
 
 def receptance(track: Track, speed: float, omega: FloatArray | float, offset: float = 0.0) -> NDArray[np.complex128]:
@@ -136,9 +161,24 @@ def moving_frame_response(
     check_offsets(offsets, quantity)
     om = np.asarray(omega, dtype=float)
     roots, terms = moving_frame_poles(track, speed, om, quantity)
-    return np.stack([residue_sum(roots[j], terms[j], offsets) for j in range(roots.shape[0])]).reshape(
-        om.shape + np.shape(offset)
-    )
+    out = np.stack([residue_sum(roots[j], terms[j], offsets) for j in range(roots.shape[0])])
+    at_load = offsets == 0.0
+    if np.any(at_load):
+        # where the integrand falls only as c / k (the Timoshenko rail's pad damping at speed: its deflection's
+        # slope jumps under the load, and with it the pad's rate), the half circle closing the contour adds
+        # i pi c, which the value at the load, the mean of its two sides, takes off: -i c / 2 per 2 pi
+        out[:, at_load] -= 0.5j * arc_constant(track, speed, om, quantity).reshape(-1, 1)
+    return out.reshape(om.shape + np.shape(offset))
+
+
+def arc_constant(track: Track, speed: float, omega: FloatArray | float, quantity: str) -> NDArray[np.complex128]:
+    """``lim k num(k) / den(k)`` of :func:`moving_frame_poles`' integrand for each frequency: nonzero where the
+    numerator's degree is the denominator's less one (then the quantity jumps at the load), else 0."""
+    num, den = moving_frame_polynomials(track, speed, omega, quantity)
+    degree = [int(np.max(np.nonzero(np.any(c != 0, axis=0))[0])) for c in (num, den)]
+    if degree[0] != degree[1] - 1:
+        return np.zeros(num.shape[0], dtype=complex)
+    return np.asarray(num[:, degree[0]] / den[:, degree[1]])
 
 
 def check_offsets(offsets: NDArray, quantity: str) -> None:
@@ -152,8 +192,27 @@ def moving_frame_poles(
 ) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
     """The poles in k of :func:`moving_frame_response`'s integrand and their residues, ``roots[j]`` and
     ``terms[j]`` for each frequency ``omega[j]`` [rad/s] (flattened): what :func:`residue_sum` takes."""
+    num, den = moving_frame_polynomials(track, speed, omega, quantity)
+    deg = int(np.max(np.nonzero(np.any(den != 0, axis=0))[0]))  # 6, or 4 when V = 0
+    den = den[:, : deg + 1]
+    companion = np.zeros((den.shape[0], deg, deg), dtype=complex)
+    companion[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
+    companion[:, :, -1] = -den[:, :deg] / den[:, deg:]
+    roots = np.linalg.eigvals(companion).astype(complex)
+    dden = den[:, 1:] * np.arange(1, deg + 1)
+    terms = _polyval(num, roots) / _polyval(dden, roots)
+    return roots, terms
+
+
+def moving_frame_polynomials(
+    track: Track, speed: float, omega: FloatArray | float, quantity: str
+) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
+    """The integrand of :func:`moving_frame_response` as ``num(k) / den(k)``, one row of coefficients (increasing
+    powers of k) per frequency ``omega`` [rad/s] (flattened)."""
     if quantity not in RESPONSES:
         raise ParameterError(f"track quantity {quantity!r} is not one of {', '.join(RESPONSES)}")
+    if quantity == "acceleration":
+        check_rail_acceleration(track)
     om = np.asarray(omega, dtype=float)
     Om = om.reshape(-1, 1)
     V = float(speed)
@@ -164,30 +223,39 @@ def moving_frame_poles(
     zero = 0 * one
     kp = np.hstack([kp0 + 1j * cp * Om, -1j * cp * V * one])
     ks = np.hstack([kb + 1j * cb * Om - ms * Om**2, (2 * ms * Om - 1j * cb) * V, -ms * V**2 * one])
-    rail = np.hstack([kp[:, :1] - m * Om**2, kp[:, 1:] + 2 * m * Om * V, -m * V**2 * one, zero, EI * one])
-    num = _pad(kp, 3) + ks  # the rail's displacement: (Kp + Ks) / P
-    den = _polymul(rail, num) - _pad(_polymul(kp, kp), 7)
+    support = _pad(kp, 3) + ks  # Kp + Ks
+    if not track.is_timoshenko:
+        rail = np.hstack([kp[:, :1] - m * Om**2, kp[:, 1:] + 2 * m * Om * V, -m * V**2 * one, zero, EI * one])
+        num = support  # the rail's displacement: (Kp + Ks) / P
+        den = _polymul(rail, num) - _pad(_polymul(kp, kp), 7)
+        bend = np.ones_like(Om)  # the numerators' common factor B of the Timoshenko rail: 1 here
+        moment = np.hstack([zero, zero, EI * support])  # EI k^2 (Kp + Ks)
+        shear = np.hstack([zero, zero, zero, 1j * EI * support])  # i EI k^3 (Kp + Ks)
+    else:
+        # 1/D = B (Kp + Ks) / P with B = EI k^2 - rI w^2 + kGA and C = B - kGA (module docstring)
+        kga, rI = track.shear_stiffness, track.rotary_inertia
+        bend = np.hstack([kga - rI * Om**2, 2 * rI * Om * V * one, (EI - rI * V**2) * one])
+        c = bend - np.hstack([kga * one, zero, zero])
+        mass = np.hstack([kp[:, :1] - m * Om**2, kp[:, 1:] + 2 * m * Om * V, -m * V**2 * one])  # Kp - m w^2
+        den = _polymul(bend, _polymul(mass, support) - _pad(_polymul(kp, kp), 5)) + kga * np.hstack(
+            [zero, zero, _polymul(c, support)]
+        )
+        num = _polymul(bend, support)
+        moment = np.hstack([zero, zero, EI * kga * support])  # M = -EI psi': EI kGA k^2 (Kp + Ks)
+        shear = np.hstack([zero, 1j * kga * _polymul(c, support)])  # kGA (w' - psi): i kGA k C (Kp + Ks)
     if quantity == "moment":
-        num = np.hstack([zero, zero, EI * num])
+        num = moment
     elif quantity == "shear":
-        num = np.hstack([zero, zero, zero, 1j * EI * num])
+        num = shear
     elif quantity == "sleeper_displacement":
-        num = kp
+        num = _polymul(bend, kp)
     elif quantity == "ballast_force":
-        num = _polymul(kp, np.hstack([kb + 1j * cb * Om, -1j * cb * V * one]))
+        num = _polymul(bend, _polymul(kp, np.hstack([kb + 1j * cb * Om, -1j * cb * V * one])))
     elif quantity == "pad_force":
-        num = _polymul(kp, ks)
+        num = _polymul(bend, _polymul(kp, ks))
     elif quantity == "acceleration":  # each wavenumber at its own frequency w = Omega - V k: -w^2 of its motion
         num = _polymul(-np.hstack([Om**2, -2 * Om * V, V**2 * one]), num)
-    deg = int(np.max(np.nonzero(np.any(den != 0, axis=0))[0]))  # 6, or 4 when V = 0
-    den = den[:, : deg + 1]
-    companion = np.zeros((Om.shape[0], deg, deg), dtype=complex)
-    companion[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
-    companion[:, :, -1] = -den[:, :deg] / den[:, deg:]
-    roots = np.linalg.eigvals(companion).astype(complex)
-    dden = den[:, 1:] * np.arange(1, deg + 1)
-    terms = _polyval(num, roots) / _polyval(dden, roots)
-    return roots, terms
+    return num, den
 
 
 def residue_sum(roots: NDArray[np.complex128], terms: NDArray[np.complex128], offsets: FloatArray) -> NDArray:
@@ -224,8 +292,9 @@ def _polyval(c: NDArray[np.complex128], x: NDArray[np.complex128]) -> NDArray[np
     return out
 
 
-def dispersion_branches(track: Track, k: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Undamped free-wave frequencies of the track, lower and upper branch [rad/s].
+def dispersion_branches(track: Track, k: FloatArray) -> tuple[FloatArray, ...]:
+    """Undamped free-wave frequencies of the track, lower and upper branch [rad/s] (the Timoshenko rail adds a
+    third, its sections' rotation, above them).
 
     Solves ``(EI k^4 + kp - m w^2)(kp + kb - ms w^2) = kp^2`` for ``w^2`` at each wavenumber k [rad/m].
     The lower branch (rail and sleepers on the ballast) starts at the full-track cut-on frequency and
@@ -234,6 +303,14 @@ def dispersion_branches(track: Track, k: FloatArray) -> tuple[FloatArray, FloatA
     """
     EI, m, ms = track.bending_stiffness, track.rail_mass, track.sleeper_mass
     kp, kb = track.pad_stiffness, track.ballast_stiffness
+    if track.is_timoshenko:  # the 3-DOF oscillator of each wavenumber (_augmented_matrices), undamped
+        kk = np.asarray(k, dtype=float)
+        K, M = _stiffness_and_mass(track, kk)
+        scale = 1.0 / np.sqrt(M)
+        w2 = np.linalg.eigvalsh(K * scale[None, :, None] * scale[None, None, :])
+        low = np.sqrt(np.clip(w2[:, 0], 0.0, None))
+        rest = np.sort(np.sqrt(np.clip(w2[:, 1:], 0.0, None)), axis=1)
+        return low, rest[:, 0], rest[:, 1]  # type: ignore[return-value]
     a = EI * np.asarray(k, dtype=float) ** 4 + kp
     b = a * ms + (kp + kb) * m
     c = a * (kp + kb) - kp**2
@@ -254,7 +331,7 @@ def critical_speed(track: Track) -> float:
     """
     logk = np.linspace(np.log(1e-3), np.log(1e3), 1200)
     best = np.inf
-    for branch in (0, 1):
+    for branch in range(len(dispersion_branches(track, np.ones(1)))):
         c = dispersion_branches(track, np.exp(logk))[branch] / np.exp(logk)
         for i in np.nonzero((c[1:-1] < c[:-2]) & (c[1:-1] <= c[2:]))[0] + 1:
             lo, hi = logk[i - 1], logk[i + 1]
@@ -308,32 +385,55 @@ def offset_nodes(reach: float, k_max: float = OFFSET_K_MAX) -> tuple[FloatArray,
     return _gauss_panels(np.linspace(0.0, k_max, int(math.ceil(k_max / h)) + 1))
 
 
-def _augmented_matrices(
-    track: Track, speed: float, k: FloatArray, integrand: Any = (1.0, 0.0, 0.0, 0.0)
-) -> NDArray[np.complex128]:
-    """State matrices, one per wavenumber, for y = [w, ws, w_t, ws_t, S, R] shifted by exp(i k V t).
+def _stiffness_and_mass(track: Track, k: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Each wavenumber's undamped stiffness matrices ``K[k]`` and the masses ``M`` of its degrees of freedom: (w,
+    ws) of the Euler-Bernoulli rail, (w, psi~, ws) of the Timoshenko one, psi~ = -i psi (real for a real w)."""
+    EI, m, ms = track.bending_stiffness, track.rail_mass, track.sleeper_mass
+    kp, kb = track.pad_stiffness, track.ballast_stiffness
+    n = k.size
+    if not track.is_timoshenko:
+        K = np.zeros((n, 2, 2))
+        K[:, 0, 0], K[:, 0, 1], K[:, 1, 0], K[:, 1, 1] = EI * k**4 + kp, -kp, -kp, kp + kb
+        return K, np.array([m, ms])
+    kga = track.shear_stiffness
+    K = np.zeros((n, 3, 3))
+    K[:, 0, 0] = kga * k**2 + kp
+    K[:, 0, 1] = K[:, 1, 0] = -kga * k
+    K[:, 0, 2] = K[:, 2, 0] = -kp
+    K[:, 1, 1] = EI * k**2 + kga
+    K[:, 2, 2] = kp + kb
+    return K, np.array([m, track.rotary_inertia, ms])
+
+
+def degrees_of_freedom(track: Track) -> int:
+    """The degrees of freedom of each wavenumber's oscillator: 2 (rail, sleeper), 3 with the Timoshenko rail's
+    rotation. Its states are the displacements, then the velocities, then S and R (:func:`_augmented_matrices`)."""
+    return 3 if track.is_timoshenko else 2
+
+
+def _augmented_matrices(track: Track, speed: float, k: FloatArray, integrand: Any = None) -> NDArray[np.complex128]:
+    """State matrices, one per wavenumber, for y = [q, q_t, S, R] shifted by exp(i k V t), q the degrees of
+    freedom (:func:`degrees_of_freedom`: w, ws; or w, psi~, ws), the rail's w first.
 
     ``exp(i k V t) h_k(t)`` is the rail displacement of the system ``A_k + i k V``; S and R integrate
-    ``integrand @ y[:4]`` once and twice in time (the rail's displacement by default; another quantity of
-    the track, :func:`kernel_rows`).
+    ``integrand @ y[:2 n]`` once and twice in time (the rail's displacement by default; another quantity of
+    the track, :func:`kernel_rows`). The pad (kp, cp) joins the rail and the sleeper; the ballast (kb, cb) the
+    sleeper and the ground.
     """
-    EI, m, ms = track.bending_stiffness, track.rail_mass, track.sleeper_mass
-    kp, cp, kb, cb = track.pad_stiffness, track.pad_damping, track.ballast_stiffness, track.ballast_damping
-    n = k.size
-    A = np.zeros((n, 6, 6), dtype=complex)
-    A[:, 0, 2] = A[:, 1, 3] = 1.0
-    A[:, 2, 0] = -(EI * k**4 + kp) / m
-    A[:, 2, 1] = kp / m
-    A[:, 2, 2] = -cp / m
-    A[:, 2, 3] = cp / m
-    A[:, 3, 0] = kp / ms
-    A[:, 3, 1] = -(kp + kb) / ms
-    A[:, 3, 2] = cp / ms
-    A[:, 3, 3] = -(cp + cb) / ms
-    for i in range(4):
+    cp, cb = track.pad_damping, track.ballast_damping
+    K, M = _stiffness_and_mass(track, k)
+    n = M.size
+    s = 2 * n
+    C = np.zeros((n, n))
+    C[0, 0], C[0, -1], C[-1, 0], C[-1, -1] = cp, -cp, -cp, cp + cb
+    A = np.zeros((k.size, s + 2, s + 2), dtype=complex)
+    A[:, np.arange(n), np.arange(n, s)] = 1.0
+    A[:, n:s, :n] = -K / M[None, :, None]
+    A[:, n:s, n:s] = -C / M[:, None]
+    for i in range(s):
         A[:, i, i] += 1j * k * speed
-    A[:, 4, :4] = integrand
-    A[:, 5, 4] = 1.0
+    A[:, s, :s] = np.eye(s)[0] if integrand is None else integrand
+    A[:, s + 1, s] = 1.0
     return A
 
 
@@ -345,24 +445,25 @@ def modal_propagator(
     Returns
     -------
     wk : Gauss-Legendre weights of :func:`wavenumber_nodes` [rad/m]
-    phi : ``expm(A_k dt)`` of :func:`_augmented_matrices`, shape (nk, 6, 6)
-    y0 : state just after a unit impulse (rail velocity 1/m), shape (nk, 6, 1); the response at the
-        contact point is ``wk @ (rows of phi^j y0).real / pi``
+    phi : ``expm(A_k dt)`` of :func:`_augmented_matrices`, shape (nk, s, s), s = 2 n + 2 states
+    y0 : state just after a unit impulse (rail velocity 1/m), shape (nk, s, 1); the response at the
+        contact point is ``wk @ (the R row of phi^j y0).real / pi``
     """
     k, wk = wavenumber_nodes(track, n_nodes, k_max)
     return quadrature_propagator(track, speed, dt, k, wk)
 
 
 def quadrature_propagator(
-    track: Track, speed: float, dt: float, k: FloatArray, wk: NDArray[Any], integrand: Any = (1.0, 0.0, 0.0, 0.0)
+    track: Track, speed: float, dt: float, k: FloatArray, wk: NDArray[Any], integrand: Any = None
 ) -> tuple[Any, NDArray[np.complex128], NDArray[np.complex128]]:
     """:func:`modal_propagator` on the nodes k [rad/m] with the weights wk (S and R integrating ``integrand``
     of :func:`_augmented_matrices`)."""
     from scipy.linalg import expm  # imported here: a run from the kernel cache needs no scipy.linalg
 
-    phi = expm(_augmented_matrices(track, speed, k, integrand) * dt)
-    y0 = np.zeros((k.size, 6, 1), dtype=complex)
-    y0[:, 2, 0] = 1.0 / track.rail_mass  # unit impulse: rail velocity jumps by 1/m
+    A = _augmented_matrices(track, speed, k, integrand)
+    phi = expm(A * dt)
+    y0 = np.zeros((k.size, A.shape[1], 1), dtype=complex)
+    y0[:, degrees_of_freedom(track), 0] = 1.0 / track.rail_mass  # unit impulse: rail velocity jumps by 1/m
     return wk, phi, y0
 
 
@@ -384,6 +485,8 @@ def kernel_rows(track: Track, quantity: str, k: FloatArray) -> tuple[NDArray[Any
     would each grow without end (together they decay as k^-2)."""
     kp, cp, kb, cb = track.pad_stiffness, track.pad_damping, track.ballast_stiffness, track.ballast_damping
     EI, m = track.bending_stiffness, track.rail_mass
+    if track.is_timoshenko:
+        return _timoshenko_rows(track, quantity, k)
     direct = 0.0
     combination: NDArray[Any] = np.array(
         {
@@ -403,6 +506,45 @@ def kernel_rows(track: Track, quantity: str, k: FloatArray) -> tuple[NDArray[Any
     else:
         factor = np.ones_like(k)
     return combination, factor, direct
+
+
+def check_rail_acceleration(track: Track) -> None:
+    """Refuse (one line) the rail's acceleration on the Timoshenko rail: under a moving load its deflection's
+    slope jumps by F / kGA at the load, so a point's acceleration carries V^2 F / kGA times a delta as the load
+    passes, which a kernel on a grid of distances cannot hold; not made yet."""
+    if track.is_timoshenko:
+        raise ParameterError(
+            "the rail's acceleration is not made for the Timoshenko rail yet (its slope jumps under a moving load, "
+            "so a point's acceleration has a spike as a wheel passes): use the Euler-Bernoulli rail "
+            "(--rail-beam euler-bernoulli) for rail accelerometers"
+        )
+
+
+def _timoshenko_rows(track: Track, quantity: str, k: FloatArray) -> tuple[NDArray[Any], NDArray[Any], float]:
+    """:func:`kernel_rows` of the Timoshenko rail, whose states are [w, psi~, ws, their rates, S, R] (psi =
+    i psi~): the moment ``-EI psi'`` is ``EI k psi~``, the shear ``kGA (w' - psi)`` is ``i kGA (k w - psi~)``
+    and the rail's acceleration ``(-(kGA k^2 + kp) w + kGA k psi~ + kp ws - cp w_t + cp ws_t) / m`` with the
+    impulse's direct part ``1/m``."""
+    kp, cp, kb, cb = track.pad_stiffness, track.pad_damping, track.ballast_stiffness, track.ballast_damping
+    EI, m, kga = track.bending_stiffness, track.rail_mass, track.shear_stiffness
+    zero, one = np.zeros_like(k), np.ones_like(k)
+    factor: NDArray[Any] = np.ones_like(k)
+    direct = 0.0
+    rows = {
+        "displacement": [one, zero, zero, zero, zero, zero],
+        "sleeper_displacement": [zero, zero, one, zero, zero, zero],
+        "pad_force": [kp * one, zero, -kp * one, cp * one, zero, -cp * one],
+        "ballast_force": [zero, zero, kb * one, zero, zero, cb * one],
+        "moment": [zero, EI * k, zero, zero, zero, zero],
+        "shear": [kga * k, -kga * one, zero, zero, zero, zero],
+        "acceleration": [-(kga * k**2 + kp) / m, kga * k / m, kp / m * one, -cp / m * one, zero, cp / m * one],
+    }
+    if quantity == "shear":
+        factor = 1j * one
+    if quantity == "acceleration":
+        check_rail_acceleration(track)
+        direct = 1.0 / m
+    return np.column_stack(rows[quantity]), factor, direct
 
 
 def response_histories(
@@ -448,8 +590,9 @@ def response_histories(
     t = np.arange(n_steps + 1) * dt
     for kc, wc in chunks:
         integrand, factor, direct = kernel_rows(track, quantity, kc)
-        rows = np.zeros((kc.size, 1, 3, 6))
-        rows[:, 0, 0, :4], rows[:, 0, 1, 4], rows[:, 0, 2, 5] = integrand, 1.0, 1.0  # the quantity, S, R
+        states = 2 * degrees_of_freedom(track)
+        rows = np.zeros((kc.size, 1, 3, states + 2), dtype=complex)
+        rows[:, 0, 0, :states], rows[:, 0, 1, states], rows[:, 0, 2, states + 1] = integrand, 1.0, 1.0  # q, S, R
         weights = wc * factor
         out += _histories(*quadrature_propagator(track, speed, dt, kc, weights, integrand), n_steps, block, rows)
         if direct:  # the impulse's direct part: a step in S, a ramp in R, each wavenumber's weighted
@@ -463,26 +606,26 @@ def _histories(
     wk: Any, phi: NDArray[np.complex128], y0: NDArray[np.complex128], n_steps: int, block: int, rows: NDArray[Any]
 ) -> Any:
     """The responses (g, S, R as columns) of the modes (phi, y0) summed with the weights wk, ``Re(...) / pi``,
-    each the combination ``rows`` (3 x 6) of the modes' states."""
-    nk = wk.size
+    each the combination ``rows`` (3 x states) of the modes' states."""
+    nk, size = wk.size, phi.shape[-1]
     # the rows' combinations (g, S, R) of phi^j for j = 0..block-1, weighted by the quadrature: W[k, j, r, :]
-    powers = np.empty((nk, block, 6, 6), dtype=complex)
-    powers[:, 0] = np.eye(6)
+    powers = np.empty((nk, block, size, size), dtype=complex)
+    powers[:, 0] = np.eye(size)
     for j in range(1, block):
         powers[:, j] = phi @ powers[:, j - 1]
     picked = rows @ powers
-    W = (wk[:, None, None, None] * picked).transpose(1, 2, 0, 3).reshape(block * 3, nk * 6)
+    W = (wk[:, None, None, None] * picked).transpose(1, 2, 0, 3).reshape(block * 3, nk * size)
     Wr, Wi = np.ascontiguousarray(W.real), np.ascontiguousarray(W.imag)
     jump = phi @ powers[:, block - 1]  # phi^block
     n_blocks = -(-(n_steps + 1) // block)
     # the state of every mode at the start of each block, y_b = phi^(b block) y0, as columns: the responses of
     # all blocks are then one matrix product, sum over modes and state entries, out = Re(W Y) / pi
-    states = np.empty((n_blocks, nk, 6), dtype=complex)
+    states = np.empty((n_blocks, nk, size), dtype=complex)
     y = y0
     for b in range(n_blocks):
         states[b] = y[:, :, 0]
         y = jump @ y
-    Y = states.reshape(n_blocks, nk * 6).T
+    Y = states.reshape(n_blocks, nk * size).T
     Yr, Yi = np.ascontiguousarray(Y.real), np.ascontiguousarray(Y.imag)
     out = np.empty((n_blocks * block, 3))
     chunk = 256  # blocks per product: bounds the temporary to chunk x 3 block complex numbers
@@ -569,6 +712,12 @@ def green_function(
     q = beyond_k_max(track, k_max if offset == 0.0 else min(k_max, OFFSET_K_MAX), offset, quantity, speed)
     weights = weights[: n + 1].copy()
     weights[0] += q
+    if track.is_timoshenko and quantity == "pad_force" and offset == 0.0 and n >= 1:
+        # the pad's damping on the rate of the rail's deflection beyond k_max, a force's derivative (the
+        # deflection's slowly decaying 1 / (kGA k^2)): a difference of the first two weights
+        rate = pad_rate_beyond_k_max(track, k_max, speed)
+        weights[0] += rate / dt
+        weights[1] -= rate / dt
     return GreenFunction(speed=float(speed), dt=float(dt), weights=weights, step=S[: n + 1] + q, quasi_static=q,
                          offset=float(offset), quantity=quantity)  # fmt: skip
 
@@ -582,8 +731,16 @@ def beyond_k_max(track: Track, k_max: float, offset: float, quantity: str, speed
     from scipy.special import sici
 
     if quantity == "acceleration":
+        check_rail_acceleration(track)
         return -(speed**2) / track.bending_stiffness * beyond_k_max(track, k_max, offset, "moment")
     d = abs(offset)
+    if track.is_timoshenko and quantity == "displacement":
+        # the Timoshenko rail's quasi-static 1 / (kGA k^2) + 1 / (EI k^4): its shear part decays slowly (4e-4
+        # of the preset track's static compliance beyond 300 rad/m), so it is kept, at a distance too
+        shear_part = beyond_k_max(track, k_max, offset, "moment") / track.shear_stiffness
+        return float(shear_part + (1.0 / (3 * np.pi * track.bending_stiffness * k_max**3) if d == 0.0 else 0.0))
+    if track.is_timoshenko and quantity in ("sleeper_displacement", "pad_force", "ballast_force"):
+        return _sleeper_side_tail(track, k_max, offset, quantity, speed)
     if quantity == "displacement" and d == 0.0:
         return 1.0 / (3 * np.pi * track.bending_stiffness * k_max**3)
     if quantity == "moment":  # (1/pi) int cos(k d) / k^2 dk = (d/pi) (cos a / a - pi/2 + Si(a)), a = k_max d
@@ -594,6 +751,54 @@ def beyond_k_max(track: Track, k_max: float, offset: float, quantity: str, speed
     if quantity == "shear":  # (1/pi) Re int i exp(i k d) / k dk = -sign(d) (pi/2 - Si(k_max |d|)) / pi
         return float(-np.sign(offset) * (np.pi / 2 - sici(k_max * d)[0]) / np.pi)
     return 0.0
+
+
+def _sleeper_side_tail(track: Track, k_max: float, offset: float, quantity: str, speed: float) -> float:
+    """The Timoshenko rail's wavenumbers beyond ``k_max`` [rad/m] in a sleeper-side quantity, ``(1/pi) int_k_max^inf
+    Re(f(k) exp(i k d)) dk`` of the constant load's integrand f (:func:`moving_frame_response`; w = -k V) by
+    quadrature: the rail's 1 / (kGA k^2) decays too slowly to leave out (2e-4 of the pad's force at 300 rad/m), and
+    the sleeper follows it by Kp / (Kp + Ks) only where its inertia lets it (at rest all of it, at 120 km/h above
+    some 20 rad/m hardly), which no closed form of one term holds."""
+    from scipy.integrate import quad
+
+    kb, cb = track.ballast_stiffness, track.ballast_damping
+
+    def f(k: float) -> complex:
+        w = -k * speed
+        kp = track.pad_stiffness + 1j * w * track.pad_damping
+        ks = kb + 1j * w * cb - track.sleeper_mass * w**2
+        share = {"sleeper_displacement": kp, "pad_force": kp * ks, "ballast_force": (kb + 1j * w * cb) * kp}[quantity]
+        return complex(share / (kp + ks) / dynamic_stiffness(track, k, w))
+
+    d = abs(offset)
+    if d < 1e-9:  # at the load, or at one side of it (the points' tables read each side apart)
+        mean = float(quad(lambda k: f(k).real, k_max, np.inf, limit=200)[0] / np.pi)
+        if offset == 0.0:
+            return mean
+        # a side's limit: where Im f falls as c / k (the pad's force at speed, which jumps at the load), the
+        # sine's part tends to -sign(d) c (pi / 2) / pi, half the jump, which the mean leaves out
+        big = 1e7 * k_max
+        return mean - float(np.sign(offset)) * 0.5 * big * f(big).imag
+    side = np.sign(offset)  # Re(f e^(i k d)) = Re f cos(k d) - Im f sin(k d), each by Fourier quadrature
+    cos_part = quad(lambda k: f(k).real, k_max, np.inf, weight="cos", wvar=d, limlst=100)[0]
+    sin_part = quad(lambda k: f(k).imag, k_max, np.inf, weight="sin", wvar=d, limlst=100)[0]
+    return float((cos_part - side * sin_part) / np.pi)
+
+
+def pad_rate_beyond_k_max(track: Track, k_max: float, speed: float) -> float:
+    """The pad's force under the load per unit rate of the force [N/m / (N/s)] that the Timoshenko rail's
+    wavenumbers beyond ``k_max`` [rad/m] carry: ``(1/pi) int_k_max^inf Re(cp (Ks / (Kp + Ks))^2 / D) dk``, the
+    derivative of the pad's share ``Kp Ks / (Kp + Ks)`` with the load's frequency through Kp's ``i Omega cp`` (w =
+    -k V); 1.5 % of the pad's force at 3 kHz were it left out."""
+    from scipy.integrate import quad
+
+    def f(k: float) -> float:
+        w = -k * speed
+        kp = track.pad_stiffness + 1j * w * track.pad_damping
+        ks = track.ballast_stiffness + 1j * w * track.ballast_damping - track.sleeper_mass * w**2
+        return float((track.pad_damping * (ks / (kp + ks)) ** 2 / dynamic_stiffness(track, k, w)).real)
+
+    return float(quad(f, k_max, np.inf, limit=200)[0] / np.pi)
 
 
 def track_green_function(

@@ -43,7 +43,7 @@ from numpy.typing import NDArray
 
 from .._util.notice import notice_if_slow
 from ..params.parameters import SolverSettings, Track
-from .continuous import modal_propagator, receptance, track_green_function
+from .continuous import beyond_k_max, modal_propagator, receptance, track_green_function
 from .memory import TrackMemory
 
 #: bump when the algorithm changes, so that old disk-cache entries are not used
@@ -155,16 +155,17 @@ def ramp_samples(
     start = y
     for j in range(1, n_near + 1):
         y = phi @ y
-        near[j] = wk @ y[:, 5, 0].real / np.pi
+        near[j] = wk @ y[:, -1, 0].real / np.pi  # R, the last state
         if j == first:
             start = y
     if first > n_near:
         start = np.linalg.matrix_power(phi, first - n_near) @ y
     q = int(centres[1] - centres[0]) if centres.size > 1 else 1
     jump = np.linalg.matrix_power(phi, q)
-    e5 = np.zeros((wk.size, 1, 6), dtype=complex)
-    e5[:, 0, 5] = 1.0
-    rows = np.concatenate([e5, phi[:, 5:6, :], phi[:, 5:6, :] @ phi], axis=1)  # rows 5 of I, phi, phi^2
+    last = phi.shape[-1] - 1  # R, the last state
+    e_r = np.zeros((wk.size, 1, last + 1), dtype=complex)
+    e_r[:, 0, last] = 1.0
+    rows = np.concatenate([e_r, phi[:, last:, :], phi[:, last:, :] @ phi], axis=1)  # R rows of I, phi, phi^2
     triples = np.empty((centres.size, 3))
     values = np.empty((wk.size, 3, 1), dtype=complex)
     y, y_next = start.copy(), np.empty_like(start)
@@ -265,7 +266,7 @@ def _fit_kernel(track: Track, speed: float, settings: SolverSettings) -> TrackKe
     R_near, R_tail = ramp_samples(track, speed, dt, n0, centres, n_nodes, k_max)
     R_near = np.concatenate([[0.0], R_near])  # R(-dt) = 0, R(0), ..., R(n0 dt)
     near = (R_near[2:] - 2.0 * R_near[1:-1] + R_near[:-2]) / dt  # c_0 .. c_{n0-1}
-    near[0] += 1.0 / (3 * np.pi * track.bending_stiffness * k_max**3)  # quasi-static part, as in continuous.py
+    near[0] += beyond_k_max(track, k_max, 0.0, "displacement")  # the quasi-static part, as in continuous.py
     tail = (R_tail[:, 2] - 2.0 * R_tail[:, 1] + R_tail[:, 0]) / dt
     scale = float(np.max(np.abs(near)))
     alpha0 = float(receptance(track, speed, 0.0).real)

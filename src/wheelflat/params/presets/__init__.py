@@ -6,7 +6,7 @@ import functools
 from collections.abc import Callable
 
 from ..parameters import ParameterError, Track, Wagon
-from .ballasted import ballasted_concrete
+from .ballasted import ballasted_concrete, ballasted_concrete_timoshenko, with_rail_beam
 from .esx import esx_empty, esx_empty_two_axle, esx_loaded, esx_loaded_two_axle
 
 WAGONS: dict[str, Callable[[], Wagon]] = {
@@ -15,7 +15,10 @@ WAGONS: dict[str, Callable[[], Wagon]] = {
     "esx-loaded-two-axle": esx_loaded_two_axle,
     "esx-empty-two-axle": esx_empty_two_axle,
 }
-TRACKS: dict[str, Callable[[], Track]] = {"ballasted-concrete": ballasted_concrete}
+TRACKS: dict[str, Callable[[], Track]] = {
+    "ballasted-concrete": ballasted_concrete,
+    "ballasted-concrete-timoshenko": ballasted_concrete_timoshenko,
+}
 
 
 def documented_friction(wagon: Wagon) -> bool:
@@ -48,6 +51,6 @@ def track(name: str) -> Track:
 
 
 __all__ = [
-    "TRACKS", "WAGONS", "ballasted_concrete", "documented_friction", "esx_empty", "esx_empty_two_axle", "esx_loaded",
-    "esx_loaded_two_axle", "track", "wagon",
+    "TRACKS", "WAGONS", "ballasted_concrete", "ballasted_concrete_timoshenko", "documented_friction", "esx_empty",
+    "esx_empty_two_axle", "esx_loaded", "esx_loaded_two_axle", "track", "wagon", "with_rail_beam",
 ]  # fmt: skip

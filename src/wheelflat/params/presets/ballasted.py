@@ -13,6 +13,16 @@ the head and 377.4 cm^3 at the foot). These were not checked against the leaflet
 (tests/closed_form/test_rail_stress.py) is that they fit the profile's height of 172 mm (I / W_head + I / W_foot
 = 172.0 mm), which a misread value would not. The stresses are the elastic bending stresses of the beam; the
 contact stresses under the wheel and the rail's residual and thermal stresses are not in them.
+
+The Timoshenko rail (``ballasted-concrete-timoshenko``, the same track with the rail's shear and rotary inertia):
+the UIC 60 (60E1) profile's area, 76.70 cm^2 (EN 13674-1:2011, the 60E1 profile's table; its mass, 60.21 kg/m,
+is the paper's 60 kg/m with steel's 7850 kg/m^3), the steel's shear modulus G = E / (2 (1 + nu)) = 81 GPa with
+nu = 0.3 (80.8 GPa, rounded), and the shear coefficient 0.4 for the vertical bending of a rail, the value used
+for UIC 60 by Grassie, Gregory, Harrison & Johnson (J. Mech. Eng. Sci. 24 (1982) 77-90) and by Knothe & Grassie
+(Vehicle System Dynamics 22 (1993) 209-262); railFE takes 0.38 for UIC 60 below 1500 Hz. These were not checked
+against the standard and the papers themselves here; what was checked (tests/closed_form/test_timoshenko.py) is
+that their radius of gyration sqrt(I / A) = 63.1 mm is the profile's and that the Timoshenko rail tends to the
+Euler-Bernoulli one as kappa G A grows.
 """
 
 from __future__ import annotations
@@ -44,3 +54,35 @@ def ballasted_concrete() -> Track:
         name="ballasted-concrete",
         source=SOURCE,
     )
+
+
+#: the UIC 60 rail's section for the Timoshenko beam (module docstring): area [m^2], shear modulus [Pa], shear
+#: coefficient [-]
+UIC60_TIMOSHENKO = {"rail_area": 76.70e-4, "rail_shear_modulus": 81e9, "rail_shear_coefficient": 0.4}
+
+TIMOSHENKO_SOURCE = (
+    SOURCE + "; the rail a Timoshenko beam with UIC 60's area 76.70 cm^2 (EN 13674-1, 60E1), G = 81 GPa (E / 2.6) and "
+    "shear coefficient 0.4 (Grassie et al., J. Mech. Eng. Sci. 24 (1982) 77-90; Knothe & Grassie, VSD 22 (1993))"
+)
+
+
+def ballasted_concrete_timoshenko() -> Track:
+    """The seed paper's track with its UIC 60 rail as a Timoshenko beam (shear deformation, rotary inertia)."""
+    return ballasted_concrete().replace(rail_beam="timoshenko", name="ballasted-concrete-timoshenko",
+                                        source=TIMOSHENKO_SOURCE, **UIC60_TIMOSHENKO)  # fmt: skip
+
+
+def with_rail_beam(track: Track, beam: str) -> Track:
+    """The track with its rail as the beam ``beam`` (``"euler-bernoulli"`` or ``"timoshenko"``): to
+    Euler-Bernoulli the Timoshenko section is dropped (that rail does not use it); to Timoshenko a track without
+    its section takes UIC 60's where its rail is UIC 60 (I = 3055 cm^4), else it is refused in one line."""
+    if beam == track.rail_beam:
+        return track
+    name = f"{track.name}, {beam} rail"
+    if beam == "euler-bernoulli":
+        return track.replace(rail_beam=beam, rail_area=None, rail_shear_modulus=None, rail_shear_coefficient=None,
+                             name=name, source=f"{track.source}; the rail as an Euler-Bernoulli beam")  # fmt: skip
+    if beam == "timoshenko" and track.rail_area is None and abs(track.rail_inertia - 3055e-8) <= 1e-12:
+        return track.replace(rail_beam=beam, name=name, source=f"{track.source}; the rail as a Timoshenko beam with "
+                             "UIC 60's section (76.70 cm^2, G = 81 GPa, kappa = 0.4)", **UIC60_TIMOSHENKO)  # fmt: skip
+    return track.replace(rail_beam=beam, name=name)  # its own section, or the one-line refusal of a missing one

@@ -4,7 +4,6 @@ ballasted-concrete-timoshenko, a parameter file's [track] rail_beam, and the ref
 from __future__ import annotations
 
 import json
-import time
 
 import pytest
 import xarray as xr
@@ -33,12 +32,16 @@ def test_rail_beam_makes_the_seed_track_s_rail_timoshenko_s_and_names_it(capsys)
     assert back["contact_force_max_N"] == plain["contact_force_max_N"]
 
 
-def test_a_parameter_file_and_a_study_take_the_beam(tmp_path, capsys):
+def test_a_parameter_file_takes_the_beam(tmp_path, capsys):
     spec = tmp_path / "t.toml"
     spec.write_text('[track]\nrail_beam = "timoshenko"\nrail_shear_coefficient = 0.34\n')
     doc = run_json(capsys, "--spec", str(spec))
     assert doc["parameters"]["track"]["rail_beam"] == "timoshenko"
     assert doc["parameters"]["track"]["rail_shear_coefficient"] == 0.34
+
+
+@pytest.mark.serial  # a study starts a Dask worker process
+def test_a_study_takes_the_beam(tmp_path, capsys):
     out = tmp_path / "s.nc"
     assert main(["sweep", "--out", str(out), "--speed", "60,120", "--rail-beam", "timoshenko", "--workers", "1",
                  "--revolutions", "0.6"]) == 0  # fmt: skip
@@ -59,8 +62,8 @@ def test_a_parameter_file_and_a_study_take_the_beam(tmp_path, capsys):
     ],
 )
 def test_a_rail_beam_that_cannot_be_is_refused_in_one_line_before_the_run(capsys, args, needle):
-    start = time.perf_counter()
+    # (the rail accelerometers' refusal comes from the instruments' check, before the run and its kernels)
     assert main(["run", *args]) == 2
-    err = capsys.readouterr().err.strip()
-    assert needle in err and "\n" not in err and "Traceback" not in err
-    assert time.perf_counter() - start < 5.0  # refused before the run, whose kernels for --at take longer
+    captured = capsys.readouterr()
+    err = captured.err.strip()
+    assert needle in err and "\n" not in err and "Traceback" not in err and not captured.out

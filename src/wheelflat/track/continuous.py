@@ -473,16 +473,17 @@ KERNEL_QUANTITIES = tuple(RESPONSES)
 
 
 def kernel_rows(track: Track, quantity: str, k: FloatArray) -> tuple[NDArray[Any], NDArray[Any], float]:
-    """How :func:`response_histories` reads ``quantity`` off the modes' states [w, ws, w_t, ws_t, S, R] at the
-    wavenumbers k: its combination of the first four (which S and R integrate, :func:`_augmented_matrices`;
-    one row, or one per wavenumber), each wavenumber's factor on it (the moment ``-EI w''`` is ``EI k^2`` of the
-    displacement, the shear ``dM/dx`` ``i EI k^3``), and the part of a unit impulse that acts on the quantity
-    directly. The pad's force per unit length is ``kp r + cp r_t`` of its compression ``r = w - ws``, the
-    ballast's ``kb ws + cb ws_t``. The rates are the material ones (at a point of the rail): the states are
-    the fixed frame's, each shifted by ``exp(i k V t)``, so that S and R integrate the quantity itself. The
-    rail's acceleration is ``(-(EI k^4 + kp) w + kp ws - cp w_t + cp ws_t) / m`` plus the force itself over m,
-    a unit impulse's ``1/m`` direct part, which each wavenumber's must carry with it: apart, their sums over k
-    would each grow without end (together they decay as k^-2)."""
+    """How :func:`response_histories` reads ``quantity`` off the modes' states [w, ws, w_t, ws_t, S, R] (the Timoshenko
+    rail's, with its sections' rotation, [w, psi~, ws, their rates, S, R]: :func:`_timoshenko_rows`) at the wavenumbers
+    k: its combination of the displacements and rates (the first four, or six), which S and R integrate
+    (:func:`_augmented_matrices`; one row, or one per wavenumber), each wavenumber's factor on it (the moment ``-EI
+    w''`` is ``EI k^2`` of the displacement, the shear ``dM/dx`` ``i EI k^3``), and the part of a unit impulse that acts
+    on the quantity directly. The pad's force per unit length is ``kp r + cp r_t`` of its compression ``r = w - ws``,
+    the ballast's ``kb ws + cb ws_t``. The rates are the material ones (at a point of the rail): the states are the
+    fixed frame's, each shifted by ``exp(i k V t)``, so that S and R integrate the quantity itself. The rail's
+    acceleration is ``(-(EI k^4 + kp) w + kp ws - cp w_t + cp ws_t) / m`` plus the force itself over m, a unit impulse's
+    ``1/m`` direct part, which each wavenumber's must carry with it: apart, their sums over k would each grow without
+    end (together they decay as k^-2)."""
     kp, cp, kb, cb = track.pad_stiffness, track.pad_damping, track.ballast_stiffness, track.ballast_damping
     EI, m = track.bending_stiffness, track.rail_mass
     if track.is_timoshenko:
@@ -692,7 +693,10 @@ def green_function(
     ``(1/pi) int_{k_max}^inf sin(k d) dk / k``, is about ``1 / (pi k_max |d|)`` (0.7 % of the force at 0.3 m
     with the offsets' 160 rad/m), left out; the sleeper side's (sleeper, pad, ballast), where the rail's
     quasi-static ``1 / (EI k^4)`` meets a pad of stiffness kp, below ``kp / (3 pi EI k_max^3)`` (1e-7 of
-    the pad's static peak), left out.
+    the pad's static peak), left out. The Timoshenko rail's wavenumbers beyond k_max add more, its shear's
+    ``1 / (kGA k^2)`` decaying slowly (:func:`beyond_k_max`): ``1 / (pi kGA k_max)`` to the displacement, the
+    sleeper side's by quadrature, and to the pad's force under the load the rate of the pad's damping on them,
+    as a difference of the first two weights (:func:`pad_rate_beyond_k_max`).
 
     Parameters
     ----------

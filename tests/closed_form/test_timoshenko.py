@@ -57,28 +57,8 @@ def test_the_modes_of_each_wavenumber_are_the_zeros_of_the_dynamic_stiffness():
     assert len(T.dispersion_branches(undamped, k)) == 3 and len(T.dispersion_branches(EB, k)) == 2
 
 
-@pytest.mark.parametrize("speed", [0.0, 33.3])
-def test_the_receptance_by_residues_equals_the_wavenumber_integral(speed):
-    # alpha(Omega) = (1/2 pi) int dk / D(k, Omega - k V) by adaptive quadrature on the real axis (breakpoints where
-    # 1/D has its structure), against the residues of the degree-6 polynomial; quad's own error is below 1e-10
-    from scipy.integrate import quad
-
-    omega = 2 * np.pi * np.array([0.0, 7.0, 80.0, 450.0, 1500.0, 3000.0])
-    alpha = T.receptance(TIM, speed, omega)
-    for om, a in zip(omega, alpha, strict=True):
-        kk = np.linspace(-80.0, 80.0, 41)
-
-        def part(k: float, f=np.real, om=om) -> float:
-            return float(f(1.0 / T.dynamic_stiffness(TIM, k, om - k * speed)))
-
-        total = 0.0j
-        for f, unit in ((np.real, 1.0), (np.imag, 1j)):
-            pieces = zip(kk[:-1], kk[1:], strict=True)
-            inner = sum(quad(part, lo, hi, args=(f,), epsabs=0, epsrel=1e-12, limit=400)[0] for lo, hi in pieces)
-            tails = quad(part, -np.inf, kk[0], args=(f,), epsabs=0, epsrel=1e-12)[0]
-            tails += quad(part, kk[-1], np.inf, args=(f,), epsabs=0, epsrel=1e-12)[0]
-            total += unit * (inner + tails)
-        assert abs(total / (2 * np.pi) - a) < 1e-8 * abs(a), om / (2 * np.pi)
+# the receptance by residues against the wavenumber integral by quadrature, 0-3 kHz at rest and at speed, for
+# both rails: tests/closed_form/test_track.py (test_receptance_by_residues_equals_the_wavenumber_integral)
 
 
 def test_euler_bernoulli_is_the_limit_as_shear_stiffness_grows_and_rotary_inertia_vanishes():

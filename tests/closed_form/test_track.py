@@ -28,17 +28,22 @@ def test_static_point_receptance_equals_winkler_closed_form(track):
     assert abs(alpha.imag) < 1e-12 * alpha.real
 
 
+@pytest.mark.parametrize("rail", ["euler-bernoulli", "timoshenko"])
 @pytest.mark.parametrize("speed", [0.0, 30.0])
-def test_receptance_by_residues_equals_the_wavenumber_integral(track, speed):
+def test_receptance_by_residues_equals_the_wavenumber_integral(track, speed, rail):
     # alpha(Omega) = (1/2 pi) int dk / D(k, Omega - k V) (Eq. 16) by adaptive quadrature on the real k axis,
-    # against the residue sum of every frequency at once (one companion matrix per frequency). quad's own
-    # error estimate is below 1e-10 of the value here; 1e-8 leaves margin.
+    # against the residue sum of every frequency at once (one companion matrix per frequency), for the paper's
+    # rail and the Timoshenko one (whose polynomial's numerator carries its shear). quad's own error estimate is
+    # below 1e-10 of the value here; 1e-8 leaves margin.
     from scipy.integrate import quad
 
-    omega = 2 * np.pi * np.array([0.0, 7.0, 80.0, 450.0, 3000.0])
+    from wheelflat.params.presets import with_rail_beam
+
+    track = with_rail_beam(track, rail)
+    omega = 2 * np.pi * np.array([0.0, 7.0, 80.0, 450.0, 1500.0, 3000.0])
     alpha = T.receptance(track, speed, omega)
     for om, a in zip(omega, alpha, strict=True):
-        kk = np.linspace(-60.0, 60.0, 25)  # breakpoints where 1/D has its structure (beta ~ 1.4 rad/m)
+        kk = np.linspace(-80.0, 80.0, 41)  # breakpoints where 1/D has its structure (beta ~ 1.4 rad/m)
 
         def part(k: float, f=np.real, om=om) -> float:
             return float(f(1.0 / T.dynamic_stiffness(track, k, om - k * speed)))
@@ -46,11 +51,11 @@ def test_receptance_by_residues_equals_the_wavenumber_integral(track, speed):
         total = 0.0j
         for f, unit in ((np.real, 1.0), (np.imag, 1j)):
             pieces = zip(kk[:-1], kk[1:], strict=True)
-            inner = sum(quad(part, lo, hi, args=(f,), epsabs=0, epsrel=1e-12, limit=200)[0] for lo, hi in pieces)
+            inner = sum(quad(part, lo, hi, args=(f,), epsabs=0, epsrel=1e-12, limit=400)[0] for lo, hi in pieces)
             tails = quad(part, -np.inf, kk[0], args=(f,), epsabs=0, epsrel=1e-12)[0]
             tails += quad(part, kk[-1], np.inf, args=(f,), epsabs=0, epsrel=1e-12)[0]
             total += unit * (inner + tails)
-        assert abs(total / (2 * np.pi) - a) < 1e-8 * abs(a)
+        assert abs(total / (2 * np.pi) - a) < 1e-8 * abs(a), om / (2 * np.pi)
 
 
 def test_moving_load_on_undamped_winkler_beam(track):

@@ -66,9 +66,16 @@ def dynamic_stiffness(track: Track, k: FloatArray | float, omega: FloatArray | c
     """
     k = np.asarray(k, dtype=float)
     omega = np.asarray(omega, dtype=complex)
+    kp, ks = support_stiffnesses(track, omega)
+    return np.asarray(rail_stiffness(track, k, omega) - track.rail_mass * omega**2 + kp * ks / (kp + ks))
+
+
+def support_stiffnesses(track: Track, omega: Any) -> tuple[Any, Any]:
+    """The pad's and the sleeper-on-ballast's dynamic stiffnesses per unit length at the fixed-frame frequency
+    ``omega`` [rad/s]: ``Kp = kp + i omega cp`` and ``Ks = kb + i omega cb - ms omega^2`` [N/m^2]."""
     kp = track.pad_stiffness + 1j * omega * track.pad_damping
     ks = track.ballast_stiffness + 1j * omega * track.ballast_damping - track.sleeper_mass * omega**2
-    return np.asarray(rail_stiffness(track, k, omega) - track.rail_mass * omega**2 + kp * ks / (kp + ks))
+    return kp, ks
 
 
 def rail_stiffness(track: Track, k: FloatArray | float, omega: FloatArray | complex) -> NDArray[np.complex128]:
@@ -769,8 +776,7 @@ def _sleeper_side_tail(track: Track, k_max: float, offset: float, quantity: str,
 
     def f(k: float) -> complex:
         w = -k * speed
-        kp = track.pad_stiffness + 1j * w * track.pad_damping
-        ks = kb + 1j * w * cb - track.sleeper_mass * w**2
+        kp, ks = support_stiffnesses(track, w)
         share = {"sleeper_displacement": kp, "pad_force": kp * ks, "ballast_force": (kb + 1j * w * cb) * kp}[quantity]
         return complex(share / (kp + ks) / dynamic_stiffness(track, k, w))
 
@@ -798,8 +804,7 @@ def pad_rate_beyond_k_max(track: Track, k_max: float, speed: float) -> float:
 
     def f(k: float) -> float:
         w = -k * speed
-        kp = track.pad_stiffness + 1j * w * track.pad_damping
-        ks = track.ballast_stiffness + 1j * w * track.ballast_damping - track.sleeper_mass * w**2
+        kp, ks = support_stiffnesses(track, w)
         return float((track.pad_damping * (ks / (kp + ks)) ** 2 / dynamic_stiffness(track, k, w)).real)
 
     return float(quad(f, k_max, np.inf, limit=200)[0] / np.pi)

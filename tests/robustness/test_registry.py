@@ -36,6 +36,13 @@ def base_of(group: str, field: str):
         # inertia has a radius of gyration (14 m) within the wheelbase, and the least inertia, so that the
         # shortest wheelbase holds it, on wheels of less than its 1 m diameter
         return BASES["wagon"].replace(carbody_mass=50e3, wheelbase=15.0, carbody_pitch_inertia=100.0, wheel_radius=0.45)
+    if group == "wagon" and field in ("bogie_spacing", "bogie_mass", "bogie_pitch_inertia", "secondary_stiffness"):
+        # a bogie wagon that takes each range's ends: bogies of 2 m axle spacing on 0.9 m wheels (the shortest
+        # bogie spacing, 3 m, clears them), the heaviest frame with the least inertia (the largest inertia's radius
+        # of gyration, 2 m, within the axle spacing; the lightest frame's, 0.3 m, likewise), a carbody part whose
+        # radius of gyration (1 m) the shortest bogie spacing holds
+        return presets.wagon("y25-empty").replace(wheelbase=2.0, wheel_radius=0.45, bogie_mass=5e3,
+                                                  bogie_pitch_inertia=10.0, carbody_pitch_inertia=1575.0)  # fmt: skip
     if group == "wagon" and field == "friction_series_stiffness":
         # the link law, over the softest spring, which every series stiffness of the range may stiffen
         return BASES["wagon"].replace(suspension="link", suspension_stiffness=1e4, friction_series_stiffness=1e6)

@@ -7,9 +7,9 @@ import time
 
 from .app import app
 
-#: the runs that compile every loop a command can take: the quarter wagon (its own loop), the two-axle wagon
-#: (the loop generated for its layout), each with both contact laws and every flat input, and the fixed points'
-#: and detector's readers
+#: the runs that compile every loop a command can take: the quarter wagon (its own loop), the two-axle and the
+#: bogie wagon (the loops generated for their layouts), each with both contact laws and every flat input, and the
+#: fixed points' and detector's readers
 COMPILE_RUNS = (
     ("the quarter wagon's loop", {"wagon": "esx-loaded"}),
     ("the quarter wagon's loop, Hertz contact and the wheel centre's path",
@@ -17,6 +17,9 @@ COMPILE_RUNS = (
     ("the two-axle wagon's loop", {"wagon": "esx-empty-two-axle"}),
     ("the two-axle wagon's loop, Hertz contact and the wheel centre's path",
      {"wagon": "esx-empty-two-axle", "contact": "hertz", "flat": "new"}),
+    ("the bogie wagon's loop", {"wagon": "y25-empty"}),
+    ("the bogie wagon's loop, Hertz contact and the wheel centre's path",
+     {"wagon": "y25-empty", "contact": "hertz", "flat": "new"}),
 )  # fmt: skip
 
 

@@ -122,10 +122,15 @@ PATH_SAMPLES = 1001
 
 def wheel_positions(wagon: Wagon) -> list[float]:
     """Each wheel's position along the track relative to the wagon's centre, wheel 1 leading: 0 for the
-    quarter wagon, +- wheelbase / 2 for the two-axle one [m]."""
+    quarter wagon, +- wheelbase / 2 for the two-axle one, +- bogie_spacing / 2 +- wheelbase / 2 for the bogie
+    one [m]."""
     if wagon.wheelbase is None:
         return [0.0]
-    return [0.5 * wagon.wheelbase, -0.5 * wagon.wheelbase]
+    ab = 0.5 * wagon.wheelbase
+    if wagon.bogie_spacing is None:
+        return [ab, -ab]
+    ac = 0.5 * wagon.bogie_spacing
+    return [ac + ab, ac - ab, -ac + ab, -ac - ab]
 
 
 def wheel_inputs(scenario: Scenario) -> Inputs:
@@ -256,7 +261,7 @@ def scenario_ring_memory(scenario: Scenario, settings: SolverSettings) -> RingMe
 
 
 #: a body coordinate's velocity and acceleration names in the results (others: v and a for its first letter)
-_RATES = {"zc": ("vc", "ac"), "pc": ("vp", "ap")}
+_RATES = {"zc": ("vc", "ac"), "pc": ("vp", "ap"), "pb1": ("vpb1", "apb1"), "pb2": ("vpb2", "apb2")}
 
 
 def named_series(system: System, raw: dict[str, Any]) -> dict[str, Any]:

@@ -6,9 +6,12 @@ deflection ``u_e = b_e . z`` (its row of :attr:`Vehicle.shape`) with a linear sp
 friction whose normal load is the element's load ``N_e = W_e + k_e u_e`` (docs/paper.md, note 7); wheel w
 sits on coordinate ``wheel_dof[w]`` and takes the dynamic contact force ``-dQ_w``::
 
-    M z'' = sum_e b_e (-k_e u_e + Ff_e) - sum_w e_w dQ_w                       Eq. (3)
+    M z'' = sum_e b_e (-k_e u_e + Ff_e) - K_s z - sum_w e_w dQ_w                Eq. (3)
     slip  (b_e . z' != 0):  Ff_e = -mu_c N_e sgn(b_e . z')
     stick (b_e . z' == 0):  |Ff_e| <= mu_s N_e                                 Eq. (4)
+
+``K_s`` (:attr:`Vehicle.springs`) holds the linear springs without friction between the bodies: the bogie
+wagon's secondary suspension (:func:`bogie_wagon`), zero for the others.
 
 The friction forces of the stuck elements S are the constraint forces that keep ``b_e . z'' = 0``:
 ``G_SS lambda = -B_S M^-1 f`` with ``G = B M^-1 B^T`` (:attr:`Vehicle.coupling`). For the quarter wagon
@@ -78,6 +81,9 @@ class Vehicle:
     element_wheel : the wheel whose metrics count each element's slips (the one it stands on)
     series_stiffness : the link law's series stiffness k_s of each element [N/m]; infinite (the default) for
         the paper's rigid Coulomb element
+    springs : ``K_s``, the stiffness matrix of the linear springs without friction between the bodies (the
+        bogie wagon's secondary suspension), symmetric; zero (the default) for the others [N/m] (or [N] per
+        [rad], [N m] per [rad^2])
     coupling : ``G = shape M^-1 shape^T``, how the element constraints couple through the bodies [1/kg]
     """
 
@@ -92,6 +98,7 @@ class Vehicle:
     observed: np.ndarray
     element_wheel: np.ndarray
     series_stiffness: np.ndarray | None = None
+    springs: np.ndarray | None = None
     coupling: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:
@@ -117,6 +124,12 @@ class Vehicle:
         if ks.shape != (m,) or not all(k > 0 for k in ks.tolist()):
             raise ParameterError(f"vehicle.series_stiffness = {ks.tolist()} [N/m]: one positive value per element")
         object.__setattr__(self, "series_stiffness", np.ascontiguousarray(ks))
+        ksm = np.zeros((n, n)) if self.springs is None else np.ascontiguousarray(self.springs, dtype=float)
+        if ksm.shape != (n, n) or not np.isfinite(ksm).all() or not np.array_equal(ksm, ksm.T):
+            raise ParameterError(
+                f"vehicle.springs has shape {ksm.shape}: expected a symmetric ({n}, {n}) finite matrix"
+            )
+        object.__setattr__(self, "springs", ksm)
         if not all(m > 0 for m in self.mass.tolist()):
             raise ParameterError(f"vehicle.mass = {self.mass.tolist()} [kg]: every mass must be positive")
         object.__setattr__(self, "coupling", np.dot(self.shape / self.mass, self.shape.T))
@@ -128,8 +141,14 @@ class Vehicle:
         return bool(
             len(self.dofs) == 2 and self.n_elements == 1 and self.wheel_dof.tolist() == [1]
             and self.shape.tolist() == [[1.0, -1.0]] and self.observed.tolist() == [[1.0, 0.0]]
-            and not self.has_links
+            and not self.has_links and not self.has_springs
         )  # fmt: skip
+
+    @property
+    def has_springs(self) -> bool:
+        """Whether linear springs join the bodies besides the elements (:attr:`springs` is not zero)."""
+        assert self.springs is not None
+        return bool(self.springs.any())
 
     @property
     def has_links(self) -> bool:
@@ -147,6 +166,7 @@ class Vehicle:
             element_wheel=self.element_wheel.tolist(), coupling=self.coupling.tolist(),
             series_stiffness=self.series_stiffness.tolist(),  # type: ignore[union-attr]
             link=np.isfinite(self.series_stiffness).tolist(),  # type: ignore[arg-type]
+            springs=self.springs.tolist(),  # type: ignore[union-attr]
         )  # fmt: skip
 
     @property
@@ -176,6 +196,7 @@ class _Lists:
     coupling: list[list[float]]
     series_stiffness: list[float]
     link: list[bool]  # whether each element carries the link law (a finite series stiffness)
+    springs: list[list[float]]  # K_s, row by row
 
 
 def quarter_wagon(wagon: Wagon) -> Vehicle:
@@ -186,7 +207,7 @@ def quarter_wagon(wagon: Wagon) -> Vehicle:
         shape=np.array([[1.0, -1.0]]),  # u = zc - zw
         stiffness=np.array([wagon.suspension_stiffness]),
         preload=np.array([wagon.carbody_mass * wagon.gravity]),  # N = Mc g + k u
-        mu_kinetic=np.array([wagon.friction_kinetic]),
+        mu_kinetic=np.array([_kinetic_coefficient(wagon)]),
         mu_stick=np.full(1, _stick_coefficient(wagon)),
         wheel_dof=np.array([1]),
         observed=np.array([[1.0, 0.0]]),
@@ -196,8 +217,16 @@ def quarter_wagon(wagon: Wagon) -> Vehicle:
 
 
 def _stick_coefficient(wagon: Wagon) -> float:
-    """The stick limit's coefficient, max(mu_s, mu_c) (docs/paper.md, note 6) [-]."""
-    return max(wagon.friction_static, wagon.friction_kinetic)
+    """The stick limit's coefficient over the spring's load: max(mu_s, mu_c) (docs/paper.md, note 6) times the
+    friction face's share of the spring's load (:attr:`Wagon.friction_load_ratio`, 1 for the paper's element)
+    [-]."""
+    return max(wagon.friction_static, wagon.friction_kinetic) * wagon.friction_load_ratio
+
+
+def _kinetic_coefficient(wagon: Wagon) -> float:
+    """The sliding friction's coefficient over the spring's load: mu_c times the friction face's share of the
+    spring's load (:attr:`Wagon.friction_load_ratio`) [-]."""
+    return wagon.friction_kinetic * wagon.friction_load_ratio
 
 
 def _series_stiffness(wagon: Wagon) -> float:
@@ -232,7 +261,7 @@ def two_axle_wagon(wagon: Wagon) -> Vehicle:
         shape=np.array([[1.0, a, -1.0, 0.0], [1.0, -a, 0.0, -1.0]]),
         stiffness=np.full(2, wagon.suspension_stiffness),
         preload=np.full(2, 0.5 * mc * wagon.gravity),  # N = Mc g / 2 + k u at each axle
-        mu_kinetic=np.full(2, wagon.friction_kinetic),
+        mu_kinetic=np.full(2, _kinetic_coefficient(wagon)),
         mu_stick=np.full(2, _stick_coefficient(wagon)),
         wheel_dof=np.array([2, 3]),
         observed=np.array([[1.0, a, 0.0, 0.0], [1.0, -a, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0]]),
@@ -241,11 +270,81 @@ def two_axle_wagon(wagon: Wagon) -> Vehicle:
     )
 
 
+def bogie_wagon(wagon: Wagon) -> Vehicle:
+    """One side of a bogie wagon: a carbody part in bounce and pitch on two bogie frames in bounce and pitch,
+    each over two half wheelsets under a spring with load-dependent dry friction (issue 32: the Y25 bogie's
+    primary suspension, its Lenoir link as :attr:`Wagon.friction_load_ratio`).
+
+    Coordinates z = (zc, pc, zb1, pb1, zb2, pb2, zw1, zw2, zw3, zw4): the carbody part's bounce [m] and pitch
+    [rad] (leading end down positive, as :func:`two_axle_wagon`'s), bogie 1's (the leading one, its centre at
+    ac = bogie_spacing / 2 ahead of the carbody's) and bogie 2's (at -ac) bounce and pitch, and the wheels,
+    1 leading: wheels 1, 2 under bogie 1 at ac +- ab, wheels 3, 4 under bogie 2 at -ac +- ab, ab = wheelbase /
+    2 (the bogie's axle spacing). The primary elements' deflections are the frame's above its axle less the
+    wheel's, ``u1 = zb1 + ab pb1 - zw1``, ``u2 = zb1 - ab pb1 - zw2``, ``u3 = zb2 + ab pb2 - zw3``, ``u4 = zb2 -
+    ab pb2 - zw4``, each carrying a quarter of the carbody part's weight and half its frame's. The secondary
+    suspension, the centre bowl (a pivot: no stiffness in pitch), is a linear spring of
+    ``wagon.secondary_stiffness`` between the carbody above each bogie's centre and the frame,
+    ``s_i = zc +- ac pc - zb_i``, without friction (its side bearers act in roll, outside this model; the
+    centre bowl's friction turns the bogie in yaw): :attr:`Vehicle.springs`. With ``carbody_pitch_inertia =
+    carbody_mass ac^2`` the carbody's mass sits over the bogies and the wagon is two two-axle bogie halves of
+    ``carbody_mass / 2`` each that share nothing but the track.
+
+    Observed (the metrics' accelerations): the carbody's above each wheel (``zc'' + x_w pc''``), then its pitch.
+    """
+    if wagon.bogie_spacing is None or wagon.wheelbase is None or wagon.carbody_pitch_inertia is None:
+        raise ParameterError(f"wagon {wagon.name!r} has no bogies (wagon.bogie_spacing)")
+    assert wagon.bogie_mass is not None and wagon.bogie_pitch_inertia is not None
+    assert wagon.secondary_stiffness is not None
+    ac, ab = 0.5 * wagon.bogie_spacing, 0.5 * wagon.wheelbase
+    mc, mb, mw = wagon.carbody_mass, wagon.bogie_mass, wagon.wheel_mass
+    shape = np.zeros((4, 10))
+    for w, (frame, arm) in enumerate(((2, ab), (2, -ab), (4, ab), (4, -ab))):
+        shape[w, frame], shape[w, frame + 1], shape[w, 6 + w] = 1.0, arm, -1.0
+    secondary = np.zeros((2, 10))
+    for i, (frame, at) in enumerate(((2, ac), (4, -ac))):
+        secondary[i, 0], secondary[i, 1], secondary[i, frame] = 1.0, at, -1.0
+    positions = [ac + ab, ac - ab, -ac + ab, -ac - ab]
+    observed = np.zeros((5, 10))
+    for w, x in enumerate(positions):
+        observed[w, 0], observed[w, 1] = 1.0, x
+    observed[4, 1] = 1.0
+    return Vehicle(
+        dofs=("zc", "pc", "zb1", "pb1", "zb2", "pb2", "zw1", "zw2", "zw3", "zw4"),
+        mass=np.array(
+            [
+                mc,
+                wagon.carbody_pitch_inertia,
+                mb,
+                wagon.bogie_pitch_inertia,
+                mb,
+                wagon.bogie_pitch_inertia,
+                mw,
+                mw,
+                mw,
+                mw,
+            ]
+        ),  # fmt: skip
+        shape=shape,
+        stiffness=np.full(4, wagon.suspension_stiffness),
+        preload=np.full(4, wagon.spring_load),  # N = (Mc / 4 + Mb / 2) g + k u at each axle box
+        mu_kinetic=np.full(4, _kinetic_coefficient(wagon)),
+        mu_stick=np.full(4, _stick_coefficient(wagon)),
+        wheel_dof=np.array([6, 7, 8, 9]),
+        observed=observed,
+        element_wheel=np.arange(4),
+        series_stiffness=np.full(4, _series_stiffness(wagon)),
+        springs=wagon.secondary_stiffness * (secondary.T @ secondary),
+    )
+
+
 @functools.lru_cache(maxsize=256)
 def vehicle_of(wagon: Wagon) -> Vehicle:
-    """The vehicle a wagon's parameters describe: the quarter wagon, or the two-axle one with a wheelbase.
-    Made once per wagon (a Vehicle is not changed after it is made; a study's cases share their wagons)."""
-    return quarter_wagon(wagon) if wagon.wheelbase is None else two_axle_wagon(wagon)
+    """The vehicle a wagon's parameters describe: the quarter wagon, the two-axle one with a wheelbase, the
+    bogie one with bogies besides. Made once per wagon (a Vehicle is not changed after it is made; a study's
+    cases share their wagons)."""
+    if wagon.wheelbase is None:
+        return quarter_wagon(wagon)
+    return two_axle_wagon(wagon) if wagon.bogie_spacing is None else bogie_wagon(wagon)
 
 
 @dataclass
@@ -418,6 +517,9 @@ def forces(veh: Vehicle, s: VehicleState, check: bool = True) -> list[int]:
     u = deflections(veh, s.z)
     N = _loads(p, u)  # Eq. (4): N = W + k u
     broke = []
+    spring = [0.0] * n  # K_s z, the linear springs' forces (the bogie wagon's secondary suspension)
+    for d in range(n):
+        spring[d] = dot(p.springs[d], s.z)
     # the link law's elements: their force is a function of the state (and breaks away or sticks here)
     link = [0.0] * m
     for e in range(m):
@@ -441,6 +543,8 @@ def forces(veh: Vehicle, s: VehicleState, check: bool = True) -> list[int]:
             coef = -stiffness[e] * u[e] + slip
             for d in range(n):
                 f[d] += b[d] * coef
+        for d in range(n):
+            f[d] -= spring[d]
         for w in range(len(p.wheel_dof)):
             f[p.wheel_dof[w]] -= s.dQ[w]
         S = []  # the stuck set: the paper's elements that stick

@@ -86,22 +86,26 @@ class Params:
 class Wagon(Params):
     """One side of a wagon: the paper's quarter wagon (1/4 carbody over 1/2 wheelset with a friction
     suspension, Sect. 2.1), or, with a ``wheelbase``, the two-axle half wagon (a carbody part in bounce and
-    pitch over two half wheelsets, each under its own suspension; :func:`wheelflat.model.vehicle.two_axle_wagon`).
+    pitch over two half wheelsets, each under its own suspension; :func:`wheelflat.model.vehicle.two_axle_wagon`),
+    or, with a ``bogie_spacing`` besides, the bogie wagon (a carbody part in bounce and pitch on two bogie frames
+    in bounce and pitch over four half wheelsets; :func:`wheelflat.model.vehicle.bogie_wagon`; issue 32).
 
     Attributes
     ----------
     carbody_mass : Mc, the share of the carbody carried by the modelled wheels: 1/4 of it for the quarter
-        wagon, 1/2 for the two-axle one [kg]
+        wagon, 1/2 for the two-axle and the bogie one [kg]
     wheel_mass : Mw, 1/2 of a wheelset [kg]
     wheel_radius : R [m]
-    suspension_stiffness : k [N/m]
+    suspension_stiffness : k, the (primary) suspension spring over each wheel [N/m]
     friction_static : mu_s, static coefficient of the suspension dry friction [-]
     friction_kinetic : mu_c, kinetic coefficient [-]
     gravity : g [m/s^2]; the paper uses 10
     name, source : label and citation of the values
-    wheelbase : distance between the two axles [m]; None (the default) is the quarter wagon
+    wheelbase : distance between the two axles [m] (of a bogie, for the bogie wagon); None (the default) is the
+        quarter wagon
     carbody_pitch_inertia : the carbody part's moment of inertia in pitch about its centre [kg m^2], for
-        the two-axle wagon only; ``carbody_mass (wheelbase / 2)^2`` puts its mass over the axles
+        the two-axle and the bogie wagon; ``carbody_mass (wheelbase / 2)^2`` puts a two-axle wagon's mass over
+        its axles
     suspension : the friction element's law: ``"coulomb"`` (the paper's rigid element, the default) or
         ``"link"`` (dry friction through a series stiffness: the UIC double-link / leaf-spring suspension as a
         three-parameter model, :func:`wheelflat.model.vehicle.link_force`)
@@ -109,6 +113,17 @@ class Wagon(Params):
     wheel_transverse_radius : the wheel tread's radius across the rail [m] (issue 32): None (the default) a flat
         (conical) tread, negative a hollow (worn) one; with the rail head's radius it makes the Hertz constant
         where the contact asks for it from the profiles (:class:`Contact`)
+    bogie_spacing : distance between the two bogies' centres [m]; None (the default) for a wagon without
+        bogies; with it, ``wheelbase`` is each bogie's axle spacing
+    bogie_mass : Mb, one side's share of a bogie frame (half of it, with what its springs carry: the axle
+        boxes excluded, they move with the wheelset) [kg]
+    bogie_pitch_inertia : Jb, one side's share of a bogie frame's pitch inertia about its centre [kg m^2]
+    secondary_stiffness : k2, one side's share of the vertical stiffness between the carbody and a bogie
+        frame (the centre bowl, a pivot in pitch: linear, no friction) [N/m]
+    friction_load_ratio : the friction face's normal load over the spring's load [-]: 1 (the default) the
+        paper's element, whose friction's normal load is the spring's; the Lenoir link of the Y25 bogie
+        presses its friction face with a share of the spring's load through an inclined link (tan of its
+        angle times the share the link carries)
     """
 
     carbody_mass: float
@@ -125,6 +140,11 @@ class Wagon(Params):
     suspension: str = "coulomb"
     friction_series_stiffness: float | None = None
     wheel_transverse_radius: float | None = None
+    bogie_spacing: float | None = None
+    bogie_mass: float | None = None
+    bogie_pitch_inertia: float | None = None
+    secondary_stiffness: float | None = None
+    friction_load_ratio: float = 1.0
 
     _group: ClassVar[str] = "wagon"
 
@@ -137,7 +157,8 @@ class Wagon(Params):
                 f"wagon.{given} is set but wagon.{missing} is not: a two-axle wagon needs both (a quarter "
                 "wagon neither)"
             )
-        if self.wheelbase is not None and self.carbody_pitch_inertia is not None:
+        _check_bogies(self)
+        if self.wheelbase is not None and self.carbody_pitch_inertia is not None and self.bogie_spacing is None:
             _check_two_axle(self)
         _check_suspension(self)
         rt = self.wheel_transverse_radius
@@ -149,13 +170,21 @@ class Wagon(Params):
 
     @property
     def wheels(self) -> int:
-        """The modelled wheels: 1 for the quarter wagon, 2 for the two-axle one [-]."""
-        return 1 if self.wheelbase is None else 2
+        """The modelled wheels: 1 for the quarter wagon, 2 for the two-axle one, 4 for the bogie one [-]."""
+        return 1 if self.wheelbase is None else 2 if self.bogie_spacing is None else 4
 
     @property
     def static_load(self) -> float:
-        """Qo = (Mc / wheels + Mw) g, each wheel's static load, Eq. (1) [N]."""
-        return (self.carbody_mass / self.wheels + self.wheel_mass) * self.gravity
+        """Qo = (Mc / wheels + Mw) g, each wheel's static load, Eq. (1); the bogie wagon's adds half its bogie
+        frame's share, Mb / 2 [N]."""
+        frame = 0.0 if self.bogie_mass is None else 0.5 * self.bogie_mass
+        return (self.carbody_mass / self.wheels + frame + self.wheel_mass) * self.gravity
+
+    @property
+    def spring_load(self) -> float:
+        """Each (primary) suspension spring's load at rest, the friction's normal load at u = 0 before the
+        :attr:`friction_load_ratio`: what the wheel carries less its own mass, (Qo / g - Mw) g [N]."""
+        return self.static_load - self.wheel_mass * self.gravity
 
     def to_dict(self) -> dict[str, Any]:
         """The fields as a plain dict; a quarter wagon's without the two-axle fields (so that its canonical
@@ -167,7 +196,66 @@ class Wagon(Params):
             del d["suspension"], d["friction_series_stiffness"]
         if self.wheel_transverse_radius is None:
             del d["wheel_transverse_radius"]
+        if self.bogie_spacing is None:
+            for name in BOGIE_FIELDS:
+                del d[name]
+        if self.friction_load_ratio == 1.0:
+            del d["friction_load_ratio"]
         return d
+
+
+#: the bogie wagon's fields, all set or none (:attr:`Wagon.bogie_spacing`)
+BOGIE_FIELDS = ("bogie_spacing", "bogie_mass", "bogie_pitch_inertia", "secondary_stiffness")
+
+
+def _check_bogies(w: Wagon) -> None:
+    """Refuse a bogie wagon with some of its fields only, without the axle spacing and carbody inertia, or
+    whose bogies would overlap or whose frame's inertia cannot be."""
+    given = [name for name in BOGIE_FIELDS if getattr(w, name) is not None]
+    if not given:
+        return
+    missing = [name for name in (*BOGIE_FIELDS, "wheelbase", "carbody_pitch_inertia") if getattr(w, name) is None]
+    if missing:
+        raise ParameterError(
+            f"wagon.{given[0]} is set but {', '.join('wagon.' + m for m in missing)} not: a bogie wagon needs the "
+            "bogie spacing, the frame's mass and pitch inertia, the secondary stiffness, each bogie's axle spacing "
+            "(wagon.wheelbase) and the carbody's pitch inertia"
+        )
+    assert w.bogie_spacing is not None and w.wheelbase is not None and w.bogie_pitch_inertia is not None
+    assert w.bogie_mass is not None
+    reach = w.wheelbase + 2 * w.wheel_radius
+    if not w.bogie_spacing > reach:
+        raise ParameterError(
+            f"wagon.bogie_spacing = {w.bogie_spacing:g} m is not longer than a bogie's axle spacing plus a wheel, "
+            f"{w.wheelbase:g} + {2 * w.wheel_radius:g} = {reach:g} m: the two bogies' inner wheels would overlap "
+            "(bogie wagons have 6-20 m between their bogies' centres)"
+        )
+    if not w.wheelbase > 2 * w.wheel_radius:
+        raise ParameterError(
+            f"wagon.wheelbase = {w.wheelbase:g} m, a bogie's axle spacing, is not longer than the wheel's diameter "
+            f"{2 * w.wheel_radius:g} m (freight bogies have 1.8-2.0 m)"
+        )
+    gyration = math.sqrt(w.bogie_pitch_inertia / w.bogie_mass)
+    if gyration > w.wheelbase:
+        message = (
+            f"wagon.bogie_pitch_inertia = {w.bogie_pitch_inertia:g} kg m^2 is implausible for a bogie frame of "
+            f"{w.bogie_mass:g} kg over an axle spacing of {w.wheelbase:g} m: its radius of gyration {gyration:.3g} m "
+            "puts the mass beyond an axle spacing from the centre; plausible is about Mb L^2 / 12 for a frame of "
+            "length L ~ 1.5 x the axle spacing"
+        )
+        if not take_implausible("wagon.bogie_pitch_inertia", message):
+            raise ParameterError(message + " (--allow-implausible runs it as a research case)")
+    assert w.carbody_pitch_inertia is not None
+    gyration = math.sqrt(w.carbody_pitch_inertia / w.carbody_mass)
+    if gyration > w.bogie_spacing:
+        message = (
+            f"wagon.carbody_pitch_inertia = {w.carbody_pitch_inertia:g} kg m^2 is implausible for a carbody part of "
+            f"{w.carbody_mass:g} kg on bogies {w.bogie_spacing:g} m apart: its radius of gyration {gyration:.3g} m "
+            "puts the mass beyond the bogie spacing from the centre; plausible is about Mc (L^2 + H^2) / 12 for a "
+            "box of length L ~ 1.4 x the bogie spacing"
+        )
+        if not take_implausible("wagon.carbody_pitch_inertia", message):
+            raise ParameterError(message + " (--allow-implausible runs it as a research case)")
 
 
 #: the friction element's laws (:attr:`Wagon.suspension`)

@@ -126,9 +126,9 @@ def _forces(
 ) -> None:  # fmt: skip
     """vehicle.forces over arrays: friction forces and accelerations for z, dQ and the stuck set; with
     ``check``, locked elements over their limit break loose (marked in ``broke``).
-    ``veh`` is (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider),
-    ``work`` the work arrays (u, N, f, idx, rhs, lam, link, g)."""
-    mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider = veh
+    ``veh`` is (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider,
+    springs), ``work`` the work arrays (u, N, f, idx, rhs, lam, link, g)."""
+    mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider, springs = veh
     u, N, f, idx, rhs, lam, link, g = work
     nel, ndof = shape.shape
     ns = 0
@@ -146,6 +146,11 @@ def _forces(
             coef = -stiffness[e] * ue + slip
             for d in range(ndof):
                 f[d] += shape[e, d] * coef
+        for d in range(ndof):
+            ks_z = 0.0
+            for j in range(ndof):
+                ks_z += springs[d, j] * z[j]
+            f[d] -= ks_z
         for w in range(wheel_dof.size):
             f[wheel_dof[w]] -= dQ[w]
         ns = 0
@@ -231,7 +236,7 @@ def breakaway(
     """vehicle.step: element e broke away inside the step. ``now`` is the step's end (z, v, a, dQ, stuck,
     direction, demand, friction, zt, dQt, work, awork, br_work), ``start`` its start (z0, a0, dQ0, fr0, N0,
     N1, bv0, stuck0, dir0; N1 the end's loads)."""
-    mass, shape, _, _, _, mu_stick, coupling, _, _, _ = veh
+    mass, shape, _, _, _, mu_stick, coupling, _, _, _, _ = veh
     z, v, a, dQ, stuck, direction, demand, _, zt, dQt, work, awork, _ = now
     z0, _, dQ0, fr0, N0, N1, _, stuck0, dir0 = start
     sign = -direction[e]
@@ -259,7 +264,7 @@ def restick(
 ) -> None:  # fmt: skip
     """vehicle.step: slipping element e's relative velocity (``v_end`` at the step's end) came to rest inside
     the step: it sticks, or its slip reverses at once. ``now`` and ``start`` as :func:`breakaway` has them."""
-    mass, shape, _, _, _, _, coupling, _, _, _ = veh
+    mass, shape, _, _, _, _, coupling, _, _, _, _ = veh
     z, v, a, dQ, stuck, direction, demand, friction, zt, dQt, work, _, br_work = now
     z0, a0, dQ0, _, _, _, bv0, _, _ = start
     nobs, ndof = observed.shape
@@ -297,7 +302,7 @@ def march_any(
     n: int, dt: float,
     mass: np.ndarray, shape: np.ndarray, stiffness: np.ndarray, preload: np.ndarray, mu_k: np.ndarray,
     mu_stick: np.ndarray, coupling: np.ndarray, wheel_dof: np.ndarray, observed: np.ndarray,
-    element_wheel: np.ndarray, series_k: np.ndarray,
+    element_wheel: np.ndarray, series_k: np.ndarray, springs: np.ndarray,
     Qo: np.ndarray, hertz: np.ndarray, kH: np.ndarray, CH: np.ndarray, delta_o: np.ndarray,
     in_wheel: np.ndarray, in_kind: np.ndarray, in_par: np.ndarray, impact_term: int, in_paths: np.ndarray,
     compliance: np.ndarray, near: np.ndarray, lengths: np.ndarray, terms: np.ndarray, tail: np.ndarray,
@@ -358,7 +363,7 @@ def march_any(
     c0 = np.zeros(nw)
     for w in range(nw):
         c0[w] = compliance[w]
-    veh = (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider)
+    veh = (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider, springs)
     gwork = np.zeros(nel * nel)
     work_arrays = (u, Nw, fwork, idx, rhs, lam, link, gwork)
     sbroke = np.zeros(nel, dtype=np.bool_)
@@ -434,6 +439,11 @@ def march_any(
                 coef = -stiffness[e] * ue + slip
                 for d in range(ndof):
                     fwork[d] += shape[e, d] * coef
+            for d in range(ndof):
+                ks_z = 0.0
+                for j in range(ndof):
+                    ks_z += springs[d, j] * z[j]
+                fwork[d] -= ks_z
             for w in range(nw):
                 fwork[wheel_dof[w]] -= dQ[w]
             ns = 0
@@ -575,7 +585,7 @@ def any_arguments(system: System, memory: TrackMemory | RingMemory) -> tuple[Any
     flat = tables(memory)
     return (
         veh.mass, veh.shape, veh.stiffness, veh.preload, veh.mu_kinetic, veh.mu_stick, veh.coupling, veh.wheel_dof,
-        veh.observed, veh.element_wheel, veh.series_stiffness, con.static_load, con.hertz, con.stiffness,
+        veh.observed, veh.element_wheel, veh.series_stiffness, veh.springs, con.static_load, con.hertz, con.stiffness,
         con.hertz_constant, con.static_deflection, inp.wheel, inp.kind, np.ascontiguousarray(inp.params, dtype=float),
         inp.impact_term, inp.paths, compliance, flat.near, flat.lengths, flat.terms, flat.tail, ring,
     )  # fmt: skip

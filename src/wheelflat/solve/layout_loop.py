@@ -57,6 +57,8 @@ class Layout:
     wheel_dof : each wheel's coordinate
     element_wheel : the wheel each element's slip is counted for
     link : whether each element carries the link law (a finite series stiffness)
+    springs : the places (row, column) of the linear springs' stiffness matrix that are not zero
+        (:attr:`wheelflat.model.vehicle.Vehicle.springs`), in row order
     """
 
     dofs: int
@@ -66,6 +68,7 @@ class Layout:
     wheel_dof: tuple[int, ...]
     element_wheel: tuple[int, ...]
     link: tuple[bool, ...]
+    springs: tuple[tuple[int, int], ...] = ()
 
 
 def layout_of(system: System) -> Layout | None:
@@ -79,9 +82,11 @@ def layout_of(system: System) -> Layout | None:
         inverses(veh.coupling, ~link)
     except np.linalg.LinAlgError:
         return None
+    assert veh.springs is not None
     return Layout(
         len(veh.dofs), veh.n_elements, veh.n_wheels, len(veh.observed), tuple(int(d) for d in veh.wheel_dof),
         tuple(int(w) for w in veh.element_wheel), tuple(bool(x) for x in link),
+        tuple((int(i), int(j)) for i, j in zip(*np.nonzero(veh.springs), strict=True)),
     )  # fmt: skip
 
 
@@ -163,8 +168,8 @@ def source(lay: Layout) -> str:  # noqa: C901 - one template, read top to bottom
     put(0, "@njit(cache=True, fastmath=False, nogil=True)")
     put(0, "def march(")
     put(1, "n, dt, mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, observed, element_wheel,")
-    put(1, "series_k, Qo, hertz, kH, CH, delta_o, in_wheel, in_kind, in_par, impact_term, in_paths, compliance,")
-    put(1, "near, lengths, terms, tail, inverses, complete, series, keep, metrics, extra, stop,")
+    put(1, "series_k, springs, Qo, hertz, kH, CH, delta_o, in_wheel, in_kind, in_par, impact_term, in_paths,")
+    put(1, "compliance, near, lengths, terms, tail, inverses, complete, series, keep, metrics, extra, stop,")
     put(0, "):")
     put(1, f"nw, nel, ndof, nobs = {lay.wheels}, {lay.elements}, {lay.dofs}, {lay.observed}")
     put(1, "n0 = near.size // (nw * nw)", "sz, sv, sa, sq, srail, sr, sfr, sst = series")
@@ -180,7 +185,7 @@ def source(lay: Layout) -> str:  # noqa: C901 - one template, read top to bottom
             put(1, f"{a} = np.zeros({size}{kind})")
     put(1, "acc_w = np.zeros(ndof)", "idx_ = np.zeros(nel, dtype=np.int64)", "gwork_ = np.zeros(nel * nel)")
     put(1, "event_acc = np.zeros(nobs)")
-    put(1, "veh = (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider_)")
+    put(1, "veh = (mass, shape, stiffness, preload, mu_k, mu_stick, coupling, wheel_dof, series_k, slider_, springs)")
     put(1, "work_arrays = (u_, Nw_, fwork_, idx_, rhs_, lam_, link_, gwork_)")
     put(1, "scratch = (st_w, dir_w, dem_w, fr_w, acc_w, sbroke)")
     put(1, "now = (z_, v_, a_, dQ_, stuck_, direction_, demand_, friction_, zt_, dQt_, work_, awork_, br_work_)")
@@ -191,6 +196,9 @@ def source(lay: Layout) -> str:  # noqa: C901 - one template, read top to bottom
         put(1, f"k{e} = stiffness[{e}]; p{e} = preload[{e}]; muk{e} = mu_k[{e}]; mus{e} = mu_stick[{e}]")
         put(1, "; ".join(f"b{e}_{d} = shape[{e}, {d}]" for d in D))
     each(1, "ks{x} = series_k[{x}]", links)
+    for i, j in lay.springs:
+        put(1, f"kk{i}_{j} = springs[{i}, {j}]")
+    spring_rows = sorted({i for i, _ in lay.springs})
     for k in K:
         put(1, "; ".join(f"o{k}_{d} = observed[{k}, {d}]" for d in D))
     for w in W:
@@ -232,6 +240,8 @@ def source(lay: Layout) -> str:  # noqa: C901 - one template, read top to bottom
             put(2, f"lk{e}, st{e}, dr{e} = {law}")
             put(2, f"if was and not st{e}:")
             put(3, f"br{e} = True")
+    for i in spring_rows:  # K_s z, the linear springs' forces
+        put(2, f"sp{i} = {_sum([f'kk{i}_{j} * z{j}' for r, j in lay.springs if r == i])}")
     each(2, "lam{x} = 0.0", coulomb)
     put(2, "while True:")
     for e in E:
@@ -239,6 +249,7 @@ def source(lay: Layout) -> str:  # noqa: C901 - one template, read top to bottom
         put(3, f"c{e} = -k{e} * u{e} + {slip}")
     for d in D:
         put(3, f"f{d} = {_sum([f'b{e}_{d} * c{e}' for e in E])}")
+    each(3, "f{x} -= sp{x}", spring_rows)
     for w in W:
         put(3, f"f{lay.wheel_dof[w]} -= dQ{w}")
     put(3, "mask = 0")

@@ -8,12 +8,15 @@ from collections.abc import Callable
 from ..parameters import ParameterError, Track, Wagon
 from .ballasted import ballasted_concrete, ballasted_concrete_sleepers, ballasted_concrete_timoshenko, with_rail_beam
 from .esx import esx_empty, esx_empty_two_axle, esx_loaded, esx_loaded_two_axle
+from .y25 import y25_empty, y25_loaded
 
 WAGONS: dict[str, Callable[[], Wagon]] = {
     "esx-loaded": esx_loaded,
     "esx-empty": esx_empty,
     "esx-loaded-two-axle": esx_loaded_two_axle,
     "esx-empty-two-axle": esx_empty_two_axle,
+    "y25-loaded": y25_loaded,
+    "y25-empty": y25_empty,
 }
 TRACKS: dict[str, Callable[[], Track]] = {
     "ballasted-concrete": ballasted_concrete,
@@ -53,5 +56,6 @@ def track(name: str) -> Track:
 
 __all__ = [
     "TRACKS", "WAGONS", "ballasted_concrete", "ballasted_concrete_timoshenko", "documented_friction", "esx_empty",
-    "esx_empty_two_axle", "esx_loaded", "esx_loaded_two_axle", "track", "wagon", "with_rail_beam",
+    "esx_empty_two_axle", "esx_loaded", "esx_loaded_two_axle", "track", "wagon", "with_rail_beam", "y25_empty",
+    "y25_loaded",
 ]  # fmt: skip

@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -688,3 +689,37 @@ def test_a_study_makes_the_rails_metrics_when_asked_and_runs_again_the_cases_wit
             for key in ("rail_bending_moment_max_N_m", "rail_seat_load_max_N", "rail_foot_stress_max_Pa",
                         "rail_head_compression_max_Pa"):  # fmt: skip
                 assert float(case[METRICS[key].variable]) == m[key], key
+
+
+def test_a_fleet_study_over_wagons_and_tracks_of_different_structure_equals_single_runs(tmp_path):
+    # issue 32, item 4: a study over a quarter wagon and the four-wheel bogie wagon on two tracks (--track a,b: a
+    # track axis), each case the single run's; the wheel dimension is the bogie wagon's four wheels, the quarter
+    # wagon's wheel 1 and NaN for the others; the dataset names each track's parameters
+    tracks = "ballasted-concrete,ballasted-concrete-sleepers"
+    spec = build_spec(options={"speed": "60", "wagon": "esx-loaded,y25-loaded"}, track=tracks,
+                      settings={"revolutions": 0.6})  # fmt: skip
+    assert spec.axes["track"] == ["ballasted-concrete", "ballasted-concrete-sleepers"]
+    run_sweep(spec, tmp_path / "s.nc", workers=1, quiet=True)
+    ds = xr.open_dataset(tmp_path / "s.nc")
+    assert list(ds["track"].values) == spec.axes["track"] and list(ds["wheel"].values) == [1, 2, 3, 4]
+    assert set(json.loads(ds.attrs["base_parameters_json"])["tracks"]) == set(spec.axes["track"])
+    for track in spec.axes["track"]:
+        for wagon in ("esx-loaded", "y25-loaded"):
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # the paper's CH on the Y25's 0.46 m wheels: said, the same for both
+                r = wheelflat.simulate(wagon=wagon, track=track, speed_kmh=60, revolutions=0.6, metrics_only=True)
+            sel = ds.sel(wagon=wagon, track=track).squeeze()
+            assert float(sel["contact_force_max"]) == r.metrics["contact_force_max_N"]
+            per_wheel = sel["contact_force_max_per_wheel"].values
+            want = [w["contact_force_max_N"] for w in r.wheel_metrics] if r.wheel_metrics else [r.metrics[
+                "contact_force_max_N"]]  # fmt: skip
+            assert per_wheel[: len(want)].tolist() == want and np.all(np.isnan(per_wheel[len(want) :]))
+    ds.close()
+
+
+def test_one_track_named_is_the_studys_track_not_an_axis():
+    # the dataset of a study of one track keeps the dimensions it had (no track axis of length 1)
+    spec = build_spec(options={"speed": "60"}, track="ballasted-concrete-sleepers")
+    assert "track" not in spec.axes and spec.track == "ballasted-concrete-sleepers"
+    with pytest.raises(ParameterError, match=r"unknown track preset 'nope'"):
+        build_spec(options={"speed": "60"}, track="ballasted-concrete,nope")

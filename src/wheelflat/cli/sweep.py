@@ -16,7 +16,6 @@ from .options import (
     RevolutionsOption,
     SupportOption,
     SuspensionOption,
-    TrackOption,
     WildCribsOption,
     allow_implausible_here,
     number,
@@ -64,7 +63,13 @@ def sweep(
         typer.Option(help="TOML file: [sweep], [sweep.set], and the fixed [wagon], [track], [contact], [solver]."),
     ] = None,
     suspension: SuspensionOption = None,
-    track: TrackOption = None,
+    track: Annotated[
+        str | None,
+        typer.Option(
+            help="Track presets, comma-separated: several make a track axis (see `wheelflat presets`) "
+            "[default: ballasted-concrete]."
+        ),
+    ] = None,
     rail_beam: RailBeamOption = None,
     support: SupportOption = None,
     revolutions: RevolutionsOption = None,

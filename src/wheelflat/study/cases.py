@@ -75,7 +75,7 @@ class CaseBuilder:
         spec = self.spec
         groups: dict[str, Any] = {
             "wagon": self._preset("wagon", case["wagon"]),
-            "track": self._preset("track", spec.track),
+            "track": self._preset("track", case.get("track", spec.track)),
             "contact": self._one(Contact(law=case["contact"])),
         }
         changes: dict[str, dict[str, Any]] = defaultdict(dict)

@@ -103,6 +103,10 @@ def assemble(spec: SweepSpec, keys: list[str], done: dict[str, dict[str, Any]]) 
         "wagons": {w: p[0].to_dict() for w, p in parts.items()},
         "changes": spec.base,
     }
+    if "track" in spec.axes:  # a study over several tracks: each one's parameters, by its name
+        wagon = spec.axes["wagon"][0]
+        tracks = spec.axes["track"]
+        base["tracks"] = {t: builder.parts(first | {"wagon": wagon, "track": t})[1].to_dict() for t in tracks}
     attrs = {
         "title": "wheelflat parameter study",
         "source": f"wheelflat {__version__}, fast solver",

@@ -41,11 +41,12 @@ OPTIONAL_AXES: dict[str, tuple[str, str]] = {
     "flat_shape": ("flat shape (cosine, new, rounded)", ""),
     "flat_input": ("what the flat feeds the contact (raw, trajectory)", ""),
     "flat": ("flat case: its shape and sizes [mm]", ""),
+    "track": ("track preset", ""),
 }
 #: every named axis (not a --set parameter): its long name and unit
 NAMED_AXES = BASIC_AXES | OPTIONAL_AXES
 #: the axes whose values are names, not numbers
-NAME_AXES = ("wagon", "contact", "flat_shape", "flat_input", "flat")
+NAME_AXES = ("wagon", "contact", "flat_shape", "flat_input", "flat", "track")
 #: the keys of a flat case (``--flats "new:length=60"``), each with its unit: sizes in mm, the input by name
 FLAT_CASE_KEYS = {"depth": "mm", "length": "mm", "new_length": "mm", "input": ""}
 #: the keys each shape of a flat case takes, the first ones needed
@@ -206,7 +207,8 @@ class SweepSpec:
     Attributes
     ----------
     axes : name -> values, in order; basic axes (:data:`BASIC_AXES`, CLI units) then set parameters (SI)
-    track : track preset name
+    track : track preset name of every case; where the study has a ``track`` axis (several tracks: issue 32's
+        fleets), its first
     settings : solver settings for every case
     base : fixed changes of every case, ``group.field`` -> value (SI; a parameter file's tables), applied
         to the presets before the axes' values
@@ -221,6 +223,12 @@ class SweepSpec:
         for w in self.axes["wagon"]:
             presets.wagon(w)
         presets.track(self.track)
+        for t in self.axes.get("track", ()):
+            presets.track(t)
+        if "track" in self.axes and self.axes["track"][0] != self.track:
+            raise ParameterError(
+                f"a study's track {self.track!r} is not the first of its track axis {self.axes['track']}"
+            )
         for law in self.axes["contact"]:
             Contact(law=law)
         for name in self.axes:
@@ -323,10 +331,14 @@ def build_spec(
             if p is not None:
                 hint = f'a parameter axis goes in [sweep.set] as "{p.name}" = [values]'
             raise ParameterError(f"{source}: unknown key {key!r} in [sweep]; {hint}")
-    options = options or {}
+    options = dict(options or {})
+    if track is not None and "," in track:  # several tracks: an axis (a fleet's study over its lines)
+        options["track"], track = track, None
     # within the file, a value given twice is an error; the command line wins over the file, as everywhere
     if base.presets["wagon"] and "wagon" in sweep:
         raise ParameterError(f"{source}: the wagon is given twice, by [wagon] preset and by [sweep] wagon")
+    if base.presets["track"] and "track" in sweep:
+        raise ParameterError(f"{source}: the track is given twice, by [track] preset and by [sweep] track")
     if base.law and "contact" in sweep:
         raise ParameterError(f"{source}: the contact law is given twice, by [contact] law and by [sweep] contact")
     defaults = DEFAULTS | {
@@ -381,5 +393,7 @@ def build_spec(
         s = SolverSettings(**solver)
     except TypeError as e:
         raise ParameterError(f"solver settings: {e}") from None
-    track_name = track or base.presets["track"] or "ballasted-concrete"
+    if "track" in axes and len(axes["track"]) == 1:  # one track is the study's track, not an axis
+        track = axes.pop("track")[0]
+    track_name = axes["track"][0] if "track" in axes else track or base.presets["track"] or "ballasted-concrete"
     return SweepSpec(axes=axes, track=track_name, settings=s, base=fixed)

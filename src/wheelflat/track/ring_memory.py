@@ -13,7 +13,7 @@ starts from the static deflection under the loads where the wheels stand at t = 
 -u_j(0) / lambda_j``), and the rail displacement it reports is from there. The lag-0 part ``c0_a(i) = sum_j
 weight_j Re[beta_j phi_j(x_a)^2] + R`` is the compliance the contact solves with, which now changes with the
 wheel's place in the bay; the response under one wheel to another's force within the same step is left out, as
-:data:`wheelflat.track.memory.INSTANT_CROSS_TOLERANCE` allows (refused above it).
+:data:`RING_INSTANT_CROSS_TOLERANCE` allows (refused above it).
 
 The modes above :data:`MODE_CUTOFF` (the rail's short waves of the series, and the Timoshenko rail's rotation
 branch above its cut-on near 5 kHz) are not marched: a force whose content lies well below their frequencies
@@ -43,7 +43,14 @@ from numpy.typing import NDArray
 from .._util.jit import njit
 from ..params.parameters import ParameterError
 from .discrete import RingModes
-from .memory import INSTANT_CROSS_TOLERANCE
+
+#: a response under one wheel to another's force within the same step, relative to the static deflection under
+#: the wheel, below which it is left out (each wheel's contact solved alone within the step). Larger than the
+#: continuous track's memory.INSTANT_CROSS_TOLERANCE: on the ring it is mostly the static part of the modes
+#: above the cut-off between the two wheels (1.1e-4 at a bogie's 1.8 m axle spacing), an approximation of the
+#: same order as the cut-off itself, whose cost on the peak force is 0.03-0.18 % (bench_discrete.py --cutoff;
+#: the Y25 wagon's new 60 mm flat at 80 km/h, cut-off 8 kHz against every mode: 0.18 %, issue 32)
+RING_INSTANT_CROSS_TOLERANCE = 1e-3
 
 #: the table's step times the series' highest wavenumber [-] (module docstring)
 GRID_KH = 0.2
@@ -166,8 +173,14 @@ class RingMemory:
             for b in range(c.shape[0]):
                 cross = float((self.weights * (beta * c[a] * c[b]).real).sum())
                 cross -= float((w_d * (c_d[a] * c_d[b] / lam_d).real).sum())
-                if a != b and abs(cross) > INSTANT_CROSS_TOLERANCE * static.min():
-                    raise ParameterError("ring memory: an instantaneous compliance between two wheels is not supported")
+                if a != b and abs(cross) > RING_INSTANT_CROSS_TOLERANCE * static.min():
+                    raise ParameterError(
+                        f"ring memory: wheel {b + 1}'s force moves the rail under wheel {a + 1} within a step by "
+                        f"{abs(cross) / static.min():.2g} of its static deflection, more than the "
+                        f"{RING_INSTANT_CROSS_TOLERANCE:g} left out (the wheels are "
+                        f"{abs(self.start[a] - self.start[b]):.3g} m apart): wheels this close are not supported on "
+                        "discrete sleepers"
+                    )
 
     @property
     def n_wheels(self) -> int:

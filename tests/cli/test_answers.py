@@ -416,3 +416,17 @@ def test_a_study_runs_research_cases_on_request_and_records_them(tmp_path, capsy
     with xr.open_dataset(path) as ds:
         assert json.loads(ds.attrs["implausible_json"]) == ["wagon.carbody_mass = 60000 kg"]
         assert np.isfinite(ds["contact_force_max"]).all()
+
+
+def test_slow_work_of_one_kind_said_once_is_not_said_again():
+    # a bogie wagon's sixteen kernels: the first slow one is said ("a few seconds each"), the rest are not
+    from wheelflat._util.notice import notice_if_slow
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        for _ in range(3):
+            with notice_if_slow("a kind of slow thing, a few seconds each", after=0.05, once=True):
+                time.sleep(0.5)
+        with notice_if_slow("another slow thing", after=0.05, once=True):
+            time.sleep(0.5)
+    assert err.getvalue() == "wheelflat: a kind of slow thing, a few seconds each\nwheelflat: another slow thing\n"

@@ -406,7 +406,7 @@ def cached_file(
         except Exception as e:  # whatever is wrong with the entry, the answer comes from a fresh computation
             warnings.warn(f"{what} cache entry {path} is not valid ({e}); computed again", stacklevel=stacklevel)
     with notice_if_slow(f"computing the track's {what} ({once}; then read from the disk cache, {cache_dir()}): a "
-                        "few seconds each"):  # fmt: skip
+                        "few seconds each", once=True):  # fmt: skip
         value = compute()
     if use_disk:
         try:

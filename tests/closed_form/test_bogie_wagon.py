@@ -202,8 +202,9 @@ def test_the_coupled_bogie_wagon_converges_in_dt_at_second_order():
     # 2.0-2.1), the carbody and the frames, whose motion is small and set by where several coupled elements stick
     # again, at first order only (measured 0.3-1.9 from 20 to 10 us, 0.75-1.1 from 10 to 5 us: the impulse that
     # stops or starts one element's slip is that element's alone, and moves the relative velocity of a stuck one
-    # coupled to it through the frame, which then creeps; a stuck set's impulse cut the bodies' error 27x in a
-    # trial, to order 1.3: issue 32's note). Tolerance: the
+    # coupled to it through the frame, which then creeps; a trial impulse of the whole stuck set kept them stuck
+    # and cut the bodies' error 27x, but left order 1.2-1.3 and made the two-axle wagon's carbody converge at
+    # first order below 10 us, so it is not in: issue 32's note). Tolerance: the
     # wheels' order above 1.6 (the two-axle wagon's), every coordinate's error falling from 10 to 5 us by at least
     # 1.5x, and below 4e-4 of its motion at 5 us.
     veh = bogie_wagon(_wagon())

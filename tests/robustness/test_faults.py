@@ -624,3 +624,29 @@ def test_the_ring_modes_are_cached_on_disk_and_checked_when_loaded(tmp_path, mon
         assert np.array_equal(fresh.shapes, first.shapes)
     assert not list(tmp_path.glob(".*tmp*"))  # no temporary left
     D.cached_modes.cache_clear()
+
+
+@pytest.mark.parametrize("scale", [None, 1.001, 1.0 + 1e-6])
+def test_a_cross_kernel_no_fit_passes_is_kept_whole_and_a_changed_one_is_computed_again(scale, tmp_path, monkeypatch):
+    # issue 32: the response 14 m from a wheel (a bogie wagon's wheels on the other bogie) has no fit that passes
+    # and is its direct weights over the memory; they are kept on disk (the key names the memory), read back
+    # identical, and an entry whose weights were changed, with a digest that matches, is computed again (its
+    # compliance is not the one it had: the check sees 1e-6 of the weights)
+    import warnings
+
+    from wheelflat.track import cross_kernel as C
+
+    monkeypatch.setenv("WHEELFLAT_CACHE_DIR", str(tmp_path))
+    C._cached.cache_clear()
+    track, s = presets.track("ballasted-concrete"), SolverSettings()
+    fresh = C.cross_kernel(track, 25.0, s, 14.0)
+    assert fresh.direct
+    (path,) = tmp_path.glob("kernel-*.npz")
+    if scale is not None:
+        _rewrite(path, near=np.load(path)["near"] * scale)
+    C._cached.cache_clear()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        again = C.cross_kernel(track, 25.0, s, 14.0)
+    assert np.array_equal(again.near, fresh.near) and again.direct
+    assert any("cross kernel cache entry" in str(w.message) for w in caught) == (scale is not None)

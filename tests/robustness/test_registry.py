@@ -40,7 +40,7 @@ def base_of(group: str, field: str):
         # a bogie wagon that takes each range's ends: bogies of 2 m axle spacing on 0.9 m wheels (the shortest
         # bogie spacing, 3 m, clears them), the heaviest frame with the least inertia (the largest inertia's radius
         # of gyration, 2 m, within the axle spacing; the lightest frame's, 0.3 m, likewise), a carbody part whose
-        # radius of gyration (1 m) the shortest bogie spacing holds
+        # radius of gyration (0.5 m) the shortest bogie spacing holds
         return presets.wagon("y25-empty").replace(wheelbase=2.0, wheel_radius=0.45, bogie_mass=5e3,
                                                   bogie_pitch_inertia=10.0, carbody_pitch_inertia=1575.0)  # fmt: skip
     if group == "wagon" and field == "friction_series_stiffness":

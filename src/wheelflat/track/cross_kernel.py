@@ -63,6 +63,7 @@ def _cached(track: Track, speed: float, settings: SolverSettings, offset: float)
         lambda: fit_cross_kernel(track, speed, settings, offset),
         lambda path: _load_checked(path, key, track, speed, settings, offset),
         "cross kernel",
+        keep_direct=True,
     )
 
 
@@ -77,9 +78,16 @@ def _load_checked(
     while n0 <= (int(round(FIT_SPAN / dt)) + 1) // 4:  # the near parts fit_cross_kernel tries (weights 0..span)
         sizes.append(n0)
         n0 *= 2
-    kern = read_entry(path, key, speed, dt, tuple(sizes))
+    direct = int(round(float(settings.memory) / dt)) + 1  # the direct weights' steps, where no fit passed
+    kern = read_entry(path, key, speed, dt, tuple(sizes), direct_size=direct)
     omega, truth, scale = cross_truth(track, speed, dt, offset)
     alpha0 = float(receptance(track, speed, 0.0, offset=offset).real)
+    if kern.direct:  # the weights no fit replaced: their misses are the memory's, as when they were made
+        static = abs(kern.static_compliance - alpha0) / scale
+        if not abs(static - kern.static_error) <= 1e-9 * static:  # the sum of the weights it was made with
+            raise ValueError("its compliance is not the one its weights had when they were made")
+        error = float(np.max(np.abs(kern.response(omega) - truth)) / scale)
+        return replace(kern, frequency_error=error, static_error=static)
     if not abs(kern.static_compliance - alpha0) / scale < STATIC_TOLERANCE:
         raise ValueError("its compliance is not the moving-load deflection at its offset")
     error = float(np.max(np.abs(kern.response(omega) - truth)) / scale)

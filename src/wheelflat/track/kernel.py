@@ -345,6 +345,8 @@ def kernel_key(track: Track, speed: float, settings: SolverSettings, offset: flo
     }
     if offset:  # a cross kernel's (wheelflat.track.cross_kernel); the point kernels keep the key they had
         doc["offset"] = float(offset).hex()
+        # a cross kernel that no fit passes is its direct weights over the memory, kept too (disk_cached)
+        doc["memory"] = float(settings.memory).hex()
     return hashlib.sha256(json.dumps(doc, sort_keys=True).encode()).hexdigest()[:32]
 
 
@@ -358,11 +360,14 @@ def _digest(arrays: dict[str, Any]) -> str:
     return h.hexdigest()
 
 
-def read_entry(path: Path, key: str, speed: float, dt: float, near_sizes: tuple[int, ...]) -> TrackKernel:
+def read_entry(
+    path: Path, key: str, speed: float, dt: float, near_sizes: tuple[int, ...], direct_size: int | None = None
+) -> TrackKernel:
     """The kernel of the cache entry at ``path``, checked for what any fit gives: it names the key it was
     stored under, its numbers are the ones written (a digest: damage is seen exactly), its arrays have the
     shapes (a near part of one of ``near_sizes``) and types a fit gives, and its recursion is stable
-    (|pole| < 1). The caller checks it against the track (:func:`disk_cached`); any failure is a ValueError."""
+    (|pole| < 1); or, where ``direct_size`` is given, the direct weights no fit replaced (that many, no tail).
+    The caller checks it against the track (:func:`disk_cached`); any failure is a ValueError."""
     with np.load(path, allow_pickle=False) as f:
         names = ("key", "near", "poles", "residues", "fit_error", "static_error", "frequency_error", "digest")
         stored = {name: f[name] for name in names}
@@ -371,6 +376,14 @@ def read_entry(path: Path, key: str, speed: float, dt: float, near_sizes: tuple[
     if str(stored["digest"]) != _digest(stored):
         raise ValueError("its content is not what was written (digest)")
     near, poles, residues = stored["near"], stored["poles"], stored["residues"]
+    if direct_size is not None and poles.size == 0:  # the direct weights of a kernel no fit passed
+        if near.dtype != np.float64 or near.shape != (direct_size,) or residues.size != 0:
+            raise ValueError(f"direct weights {near.dtype} {near.shape}, expected float64 of {direct_size} steps")
+        if not np.isfinite(near).all():
+            raise ValueError("non-finite values")
+        return TrackKernel(speed=speed, dt=dt, near=near, poles=poles.astype(np.complex128),
+                           residues=residues.astype(np.complex128), fit_error=float(stored["fit_error"]),
+                           static_error=float(stored["static_error"]))  # fmt: skip
     if near.dtype != np.float64 or near.ndim != 1 or near.size not in near_sizes:
         raise ValueError(f"near weights {near.dtype} {near.shape}, expected float64 of {near_sizes} steps")
     if poles.dtype != np.complex128 or residues.dtype != np.complex128 or poles.shape != residues.shape:
@@ -420,14 +433,16 @@ def cached_file(
 
 
 def disk_cached(
-    key: str, fit: Callable[[], TrackKernel], load: Callable[[Path], TrackKernel], what: str = "kernel"
-) -> TrackKernel:
+    key: str, fit: Callable[[], TrackKernel], load: Callable[[Path], TrackKernel], what: str = "kernel",
+    keep_direct: bool = False,
+) -> TrackKernel:  # fmt: skip
     """``fit()``, kept in :func:`cache_dir` under ``key`` (:func:`cached_file`): an entry there is used only as
     ``load(path)`` returns it (checked against what it was not fitted to, see :func:`_load_checked`), else it
-    is fitted afresh with a warning. Direct kernels are not written."""
+    is fitted afresh with a warning. Direct kernels are written only with ``keep_direct`` (a cross kernel's,
+    whose key names the memory its weights span)."""
 
     def write(tmp: Path, kern: TrackKernel) -> bool:
-        if kern.direct:
+        if kern.direct and not keep_direct:
             return False
         entry: dict[str, Any] = {
             "key": np.array(key),

@@ -212,6 +212,7 @@ def test_wheelflat_compile_builds_the_loops_ahead(capsys):
     assert main(["compile"]) == 0
     err = capsys.readouterr().err
     assert err.startswith("compiling into ") and "the two-axle wagon's loop" in err and "done in" in err
+    assert "the bogie wagon's loop" in err
 
 
 def _texts_inside(fig) -> None:

@@ -28,13 +28,6 @@ def _wagon(**changes: float) -> Wagon:
     return presets.wagon("y25-empty").replace(secondary_stiffness=2e7, **changes)
 
 
-def _frequency(series: np.ndarray, dt: float) -> float:
-    """Mean frequency from the upward zero crossings (linear interpolation between samples) [Hz]."""
-    i = np.nonzero((series[:-1] < 0) & (series[1:] >= 0))[0]
-    t = (i + series[i] / (series[i] - series[i + 1])) * dt
-    return (len(t) - 1) / (t[-1] - t[0])
-
-
 def _two_mass_modes(m1: float, k1: float, m2: float, k2: float) -> list[tuple[float, float]]:
     """Mass m1 on spring k1 to mass m2 on spring k2 to the ground: each mode's omega^2 [1/s^2] and its ratio
     x2 / x1, from the quadratic m1 m2 w^4 - (k1 m2 + (k1 + k2) m1) w^2 + k1 k2 = 0 (closed form)."""
@@ -56,7 +49,7 @@ def _run_locked(veh: Vehicle, z0: list[float], kc: float, dt: float, n: int, coo
 
 
 @pytest.mark.parametrize("mode", ["bounce-low", "bounce-high", "pitch-low", "pitch-high", "frame-pitch"])
-def test_locked_bogie_wagon_vibrates_at_its_closed_form_frequencies(mode):
+def test_locked_bogie_wagon_vibrates_at_its_closed_form_frequencies(mode, frequency):
     # Friction at mu = 1 against demands below 10 % of it locks every primary element: each frame rides rigidly on
     # its two wheels, a body of mass m1 = Mb + 2 Mw and pitch inertia Jb + 2 Mw ab^2 on two contact springs kc.
     # The carbody's bounce with both frames in phase is a two-mass chain, Mc on 2 k2 (the two centre bowls) on
@@ -84,7 +77,7 @@ def test_locked_bogie_wagon_vibrates_at_its_closed_form_frequencies(mode):
     want = math.sqrt(w2) / (2 * math.pi)
     dt = min(2e-5, 0.007 / math.sqrt(w2))
     out = _run_locked(veh, z0, kc, dt, int(40 / want / dt), coordinate)
-    assert _frequency(out, dt) == pytest.approx(want, rel=1e-4)
+    assert frequency(out, dt) == pytest.approx(want, rel=1e-4)
 
 
 def test_a_bogie_wagon_at_rest_carries_every_weight_to_the_rail():
@@ -189,13 +182,7 @@ def test_the_lenoir_elements_break_out_force_is_proportional_to_the_load(ratio):
         )
 
 
-def _dip(t: float, start: float, length: float = 4e-3, depth: float = 1.5e-3) -> float:
-    """A 1 - cos dip of the rail under a wheel, over ``length`` [s] from ``start`` [s] [m]."""
-    x = (t - start) / length
-    return 0.5 * depth * (1.0 - math.cos(2.0 * math.pi * x)) if 0.0 <= x <= 1.0 else 0.0
-
-
-def test_the_coupled_bogie_wagons_wheels_converge_in_dt_at_second_order_its_bodies_at_first():
+def test_the_coupled_bogie_wagons_wheels_converge_in_dt_at_second_order_its_bodies_at_first(convergence):
     # The empty wagon (its carbody's pitch inertia the preset's: the springs couple through the carbody, the
     # elements through their frames) on contact springs kc over a rigid rail that dips 1.5 mm under each wheel
     # in turn, 5 ms apart: the elements slip and stick again, a stuck one's constraint force solved with the
@@ -213,26 +200,8 @@ def test_the_coupled_bogie_wagons_wheels_converge_in_dt_at_second_order_its_bodi
     kc, end = 1.0e9, 0.06
     starts = [0.01 + 0.005 * k for k in range(4)]
 
-    def run(dt: float) -> tuple[np.ndarray, set[int]]:
-        s = VehicleState.at_rest(veh)
-        forces(veh, s)
-        n = int(round(end / dt))
-        out, broke = np.empty((n, 10)), set()
-        for i in range(1, n + 1):
-            t = i * dt
-            step(veh, s, dt, lambda zw, t=t: [kc * (zw[k] - _dip(t, starts[k])) for k in range(4)])
-            out[i - 1] = s.z
-            broke.update(s.broke)
-        return out, broke
-
-    fine, slipped = run(1.25e-6)
+    errors, slipped = convergence(veh, starts, kc, end)
     assert slipped == {0, 1, 2, 3}
-    errors = []
-    for dt in (2e-5, 1e-5, 5e-6):
-        coarse, _ = run(dt)
-        stride = int(round(dt / 1.25e-6))
-        errors.append(np.max(np.abs(coarse - fine[stride - 1 :: stride]), axis=0) / np.max(np.abs(fine), axis=0))
-    errors = np.array(errors)
     order = np.log2(errors[:-1] / errors[1:])
     assert np.all(order[:, 6:] > 1.6), f"relative errors {errors}, orders {order}"
     assert np.all(errors[2] <= errors[1]) and np.all(errors[2] < 3e-3), f"relative errors {errors}"

@@ -24,15 +24,8 @@ def _two_axle(quarter: Wagon, inertia: float) -> Wagon:
     return quarter.replace(carbody_mass=2 * quarter.carbody_mass, wheelbase=WHEELBASE, carbody_pitch_inertia=inertia)
 
 
-def _frequency(series: np.ndarray, dt: float) -> float:
-    """Mean frequency from the upward zero crossings (linear interpolation between samples) [Hz]."""
-    i = np.nonzero((series[:-1] < 0) & (series[1:] >= 0))[0]
-    t = (i + series[i] / (series[i] - series[i + 1])) * dt
-    return (len(t) - 1) / (t[-1] - t[0])
-
-
 @pytest.mark.parametrize("mode", ["bounce", "pitch"])
-def test_locked_wagon_bounces_and_pitches_at_its_closed_form_frequencies(mode):
+def test_locked_wagon_bounces_and_pitches_at_its_closed_form_frequencies(mode, frequency):
     # Friction at mu = 1 against a demand of ~1 % of it (10 um of bounce) locks both suspensions: the wagon
     # is one rigid body on two contact springs kc, bounce (Mc2 + 2 Mw) z'' = -2 kc z and pitch
     # (J + 2 Mw a^2) theta'' = -2 kc a^2 theta. Velocity Verlet runs a harmonic oscillator at
@@ -56,7 +49,7 @@ def test_locked_wagon_bounces_and_pitches_at_its_closed_form_frequencies(mode):
         step(veh, s, dt, lambda zw: [kc * zw[0], kc * zw[1]])
         out[i] = s.z[0] if mode == "bounce" else s.z[1]
         assert all(s.stuck)
-    assert _frequency(out, dt) == pytest.approx(want, rel=1e-4)
+    assert frequency(out, dt) == pytest.approx(want, rel=1e-4)
 
 
 def test_carbody_mass_over_the_axles_makes_two_quarter_wagons():
@@ -137,14 +130,8 @@ def test_far_apart_axles_with_the_mass_over_them_give_the_quarter_wagon():
     assert two.wheel_metrics[0]["contact_force_max_N"] == pytest.approx(one.metrics["contact_force_max_N"], rel=1e-6)
 
 
-def _dip(t: float, start: float, length: float = 4e-3, depth: float = 1.5e-3) -> float:
-    """A 1 - cos dip of the rail under a wheel, over ``length`` [s] from ``start`` [s] [m]."""
-    x = (t - start) / length
-    return 0.5 * depth * (1.0 - math.cos(2.0 * math.pi * x)) if 0.0 <= x <= 1.0 else 0.0
-
-
 @pytest.mark.parametrize("law", ["coulomb", "link"])
-def test_two_friction_elements_converge_in_dt_at_second_order(law):
+def test_two_friction_elements_converge_in_dt_at_second_order(law, convergence):
     # issue 15: the stuck set couples through the carbody (J = Mc a^2 / 2: the elements' constraints
     # couple, G_12 = 1/Mc - a^2/J = -1/Mc); the empty wagon on contact springs kc over a rigid rail that
     # dips 1.5 mm under wheel 1, then 12 ms later under wheel 2; both elements slip and stick again, a stuck
@@ -165,25 +152,7 @@ def test_two_friction_elements_converge_in_dt_at_second_order(law):
     kc, delay, end = 1.0e9, 0.012, 0.08
     starts = (0.01, 0.01 + delay)
 
-    def run(dt: float) -> tuple[np.ndarray, set[int]]:
-        s = VehicleState.at_rest(veh)
-        forces(veh, s)
-        n = int(round(end / dt))
-        out, both = np.empty((n, 4)), set()
-        for i in range(1, n + 1):
-            t = i * dt
-            step(veh, s, dt, lambda zw, t=t: [kc * (zw[k] - _dip(t, starts[k])) for k in range(2)])
-            out[i - 1] = s.z
-            both.update(s.broke)
-        return out, both
-
-    fine, slipped = run(1.25e-6)
+    errors, slipped = convergence(veh, starts, kc, end)
     assert slipped == {0, 1}
-    errors = []
-    for dt in (2e-5, 1e-5, 5e-6):
-        coarse, _ = run(dt)
-        stride = int(round(dt / 1.25e-6))
-        errors.append(np.max(np.abs(coarse - fine[stride - 1 :: stride]), axis=0) / np.max(np.abs(fine), axis=0))
-    errors = np.array(errors)
     order = np.log2(errors[:-1] / errors[1:])
     assert np.all(order > (1.6 if law == "coulomb" else 1.0)), f"relative errors {errors}, orders {order}"

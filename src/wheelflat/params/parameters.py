@@ -235,26 +235,29 @@ def _check_bogies(w: Wagon) -> None:
             f"wagon.wheelbase = {w.wheelbase:g} m, a bogie's axle spacing, is not longer than the wheel's diameter "
             f"{2 * w.wheel_radius:g} m (freight bogies have 1.8-2.0 m)"
         )
-    gyration = math.sqrt(w.bogie_pitch_inertia / w.bogie_mass)
-    if gyration > w.wheelbase:
-        message = (
-            f"wagon.bogie_pitch_inertia = {w.bogie_pitch_inertia:g} kg m^2 is implausible for a bogie frame of "
-            f"{w.bogie_mass:g} kg over an axle spacing of {w.wheelbase:g} m: its radius of gyration {gyration:.3g} m "
-            "puts the mass beyond an axle spacing from the centre; plausible is about Mb L^2 / 12 for a frame of "
-            "length L ~ 1.5 x the axle spacing"
-        )
-        if not take_implausible("wagon.bogie_pitch_inertia", message):
-            raise ParameterError(message + " (--allow-implausible runs it as a research case)")
+    _check_gyration(
+        "bogie_pitch_inertia", w.bogie_pitch_inertia, w.bogie_mass, w.wheelbase,
+        f"a bogie frame of {w.bogie_mass:g} kg over an axle spacing of {w.wheelbase:g} m",
+        "about Mb L^2 / 12 for a frame of length L ~ 1.5 x the axle spacing",
+    )  # fmt: skip
     assert w.carbody_pitch_inertia is not None
-    gyration = math.sqrt(w.carbody_pitch_inertia / w.carbody_mass)
-    if gyration > w.bogie_spacing:
+    _check_gyration(
+        "carbody_pitch_inertia", w.carbody_pitch_inertia, w.carbody_mass, w.bogie_spacing,
+        f"a carbody part of {w.carbody_mass:g} kg on bogies {w.bogie_spacing:g} m apart",
+        "about Mc (L^2 + H^2) / 12 for a box of length L ~ 1.4 x the bogie spacing",
+    )  # fmt: skip
+
+
+def _check_gyration(name: str, inertia: float, mass: float, reach: float, what: str, plausible: str) -> None:
+    """Refuse a pitch inertia whose radius of gyration sqrt(J / m) puts the mass beyond ``reach`` [m] from the
+    centre (taken, with a warning, under --allow-implausible)."""
+    gyration = math.sqrt(inertia / mass)
+    if gyration > reach:
         message = (
-            f"wagon.carbody_pitch_inertia = {w.carbody_pitch_inertia:g} kg m^2 is implausible for a carbody part of "
-            f"{w.carbody_mass:g} kg on bogies {w.bogie_spacing:g} m apart: its radius of gyration {gyration:.3g} m "
-            "puts the mass beyond the bogie spacing from the centre; plausible is about Mc (L^2 + H^2) / 12 for a "
-            "box of length L ~ 1.4 x the bogie spacing"
+            f"wagon.{name} = {inertia:g} kg m^2 is implausible for {what}: its radius of gyration {gyration:.3g} m "
+            f"puts the mass beyond {reach:g} m from the centre; plausible is {plausible}"
         )
-        if not take_implausible("wagon.carbody_pitch_inertia", message):
+        if not take_implausible(f"wagon.{name}", message):
             raise ParameterError(message + " (--allow-implausible runs it as a research case)")
 
 
